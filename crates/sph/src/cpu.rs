@@ -1,0 +1,422 @@
+//! The CPU twin: the same sub-step as the WGSL kernels, function by
+//! function, from the same [`SimParams`], in f32, with rayon. Tests check
+//! every GPU stage against it; the benchmark uses it as the baseline.
+
+use glam::{IVec3, Vec3, Vec4};
+use rayon::prelude::*;
+
+use crate::fluid::{validate_colliders, validate_particles, validate_pointer};
+use crate::gpu_types::{GpuCollider, SimParams};
+use crate::kernel;
+use crate::params::substeps;
+use crate::{Collider, DerivedParams, FluidError, FluidParams, Particle, ParticleState, Pointer};
+
+/// The internal arrays of the last sub-step, as [`crate::DebugState`] has them.
+#[derive(Clone, Debug, Default)]
+pub struct CpuStages {
+    pub keys: Vec<u32>,
+    pub order: Vec<u32>,
+    pub cell_start: Vec<u32>,
+    pub cell_end: Vec<u32>,
+    pub sorted_state: Vec<[f32; 2]>,
+    pub sorted_accel: Vec<Vec3>,
+}
+
+pub struct CpuFluid {
+    params: FluidParams,
+    derived: DerivedParams,
+    pos: Vec<Vec4>,
+    vel: Vec<Vec4>,
+    ext: Vec<Vec3>,
+    colliders: Vec<Collider>,
+    pointer: Option<Pointer>,
+    time: f64,
+    /// Arrays of the last sub-step.
+    pub stages: CpuStages,
+}
+
+impl CpuFluid {
+    pub fn new(params: FluidParams, particles: &[Particle]) -> Result<Self, FluidError> {
+        let derived = params.derive()?;
+        validate_particles(&params, particles)?;
+        Ok(Self {
+            params,
+            derived,
+            pos: particles.iter().map(|p| p.position.extend(0.0)).collect(),
+            vel: particles.iter().map(|p| p.velocity.extend(0.0)).collect(),
+            ext: vec![Vec3::ZERO; particles.len()],
+            colliders: Vec::new(),
+            pointer: None,
+            time: 0.0,
+            stages: CpuStages::default(),
+        })
+    }
+
+    pub fn derived(&self) -> &DerivedParams {
+        &self.derived
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn set_colliders(&mut self, colliders: &[Collider]) -> Result<(), FluidError> {
+        validate_colliders(colliders)?;
+        self.colliders = colliders.to_vec();
+        Ok(())
+    }
+
+    pub fn set_pointer(&mut self, pointer: Option<Pointer>) -> Result<(), FluidError> {
+        validate_pointer(&pointer)?;
+        self.pointer = pointer;
+        Ok(())
+    }
+
+    pub fn set_external_forces(&mut self, forces: &[Vec3]) -> Result<(), FluidError> {
+        if forces.is_empty() {
+            self.ext.fill(Vec3::ZERO);
+            return Ok(());
+        }
+        if forces.len() != self.pos.len() {
+            return Err(FluidError::ForceCountMismatch {
+                count: forces.len(),
+                expected: self.pos.len(),
+            });
+        }
+        self.ext.copy_from_slice(forces);
+        Ok(())
+    }
+
+    pub fn particles(&self) -> Vec<ParticleState> {
+        self.pos
+            .iter()
+            .zip(&self.vel)
+            .map(|(p, v)| ParticleState {
+                position: p.truncate(),
+                velocity: v.truncate(),
+                density: p.w,
+                pressure: v.w,
+            })
+            .collect()
+    }
+
+    /// One frame of `dt` seconds, split into sub-steps exactly as
+    /// [`crate::Fluid::step`] splits it.
+    pub fn step(&mut self, dt: f32) -> u32 {
+        let (count, sub_dt) = substeps(dt, self.derived.max_dt, self.params.max_substeps);
+        let gpu: Vec<GpuCollider> = self.colliders.iter().map(GpuCollider::from).collect();
+        for s in 0..count {
+            let mut sp = SimParams::new(
+                &self.params,
+                &self.derived,
+                self.pos.len() as u32,
+                gpu.len() as u32,
+                self.pointer,
+            );
+            sp.dt = sub_dt;
+            sp.substep_alpha = (s + 1) as f32 / count as f32;
+            self.substep(&sp, &gpu);
+        }
+        for c in &mut self.colliders {
+            c.prev_center = c.center;
+            c.velocity = Vec3::ZERO;
+        }
+        self.time += (count as f32 * sub_dt) as f64;
+        count
+    }
+
+    /// hash → sort → ranges → reorder → density → forces → integrate.
+    pub fn substep(&mut self, sp: &SimParams, colliders: &[GpuCollider]) {
+        let keys = hash(sp, &self.pos);
+        let (keys, order) = sort_pairs(&keys);
+        let (start, end) = ranges(&keys, sp.grid_dims.iter().product());
+        let sorted_pos: Vec<Vec4> = order.iter().map(|&i| self.pos[i as usize]).collect();
+        let sorted_vel: Vec<Vec4> = order.iter().map(|&i| self.vel[i as usize]).collect();
+        let grid = Grid {
+            sp,
+            start: &start,
+            end: &end,
+            pos: &sorted_pos,
+        };
+        let state = density(&grid, colliders);
+        let accel = forces(&grid, &sorted_vel, &state, colliders);
+        let updated: Vec<(Vec4, Vec4)> = (0..sorted_pos.len())
+            .into_par_iter()
+            .map(|i| {
+                let id = order[i] as usize;
+                let (p, v) = integrate(
+                    sp,
+                    colliders,
+                    sorted_pos[i].truncate(),
+                    sorted_vel[i].truncate(),
+                    accel[i] + self.ext[id] / sp.mass,
+                );
+                (p.extend(state[i][0]), v.extend(state[i][1]))
+            })
+            .collect();
+        for (i, (p, v)) in updated.into_iter().enumerate() {
+            let id = order[i] as usize;
+            self.pos[id] = p;
+            self.vel[id] = v;
+        }
+        self.stages = CpuStages {
+            keys,
+            order,
+            cell_start: start,
+            cell_end: end,
+            sorted_state: state,
+            sorted_accel: accel,
+        };
+    }
+}
+
+fn v3(a: [f32; 3]) -> Vec3 {
+    Vec3::from_array(a)
+}
+
+pub fn cell_of(sp: &SimParams, p: Vec3) -> IVec3 {
+    let c = ((p - v3(sp.box_min)) / sp.cell_size).floor().as_ivec3();
+    let dims = IVec3::new(sp.grid_dims[0] as i32, sp.grid_dims[1] as i32, sp.grid_dims[2] as i32);
+    c.clamp(IVec3::ZERO, dims - 1)
+}
+
+pub fn cell_key(sp: &SimParams, c: IVec3) -> u32 {
+    let d = sp.grid_dims;
+    c.x as u32 + d[0] * (c.y as u32 + d[1] * c.z as u32)
+}
+
+fn in_grid(sp: &SimParams, c: IVec3) -> bool {
+    let d = sp.grid_dims;
+    c.cmpge(IVec3::ZERO).all() && c.x < d[0] as i32 && c.y < d[1] as i32 && c.z < d[2] as i32
+}
+
+/// `sph::hash`.
+pub fn hash(sp: &SimParams, pos: &[Vec4]) -> Vec<u32> {
+    pos.par_iter()
+        .map(|p| cell_key(sp, cell_of(sp, p.truncate())))
+        .collect()
+}
+
+/// What `sort::*` computes: pairs (key, index) in key order, stable.
+pub fn sort_pairs(keys: &[u32]) -> (Vec<u32>, Vec<u32>) {
+    let mut pairs: Vec<(u32, u32)> = keys.iter().copied().zip(0..).collect();
+    pairs.par_sort_by_key(|&(k, _)| k); // stable
+    pairs.into_iter().unzip()
+}
+
+/// `sph::ranges`.
+pub fn ranges(sorted_keys: &[u32], num_cells: u32) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; num_cells as usize];
+    let mut end = vec![0u32; num_cells as usize];
+    for (i, &k) in sorted_keys.iter().enumerate() {
+        if i == 0 || sorted_keys[i - 1] != k {
+            start[k as usize] = i as u32;
+        }
+        if i + 1 == sorted_keys.len() || sorted_keys[i + 1] != k {
+            end[k as usize] = i as u32 + 1;
+        }
+    }
+    (start, end)
+}
+
+/// The sorted particles and their cell ranges.
+pub struct Grid<'a> {
+    pub sp: &'a SimParams,
+    pub start: &'a [u32],
+    pub end: &'a [u32],
+    pub pos: &'a [Vec4],
+}
+
+impl Grid<'_> {
+    /// Calls `f(j)` for every sorted slot in the 27 cells around `p`, in the
+    /// kernels' order (z, then y, then x, then slot).
+    pub fn for_neighbours(&self, p: Vec3, mut f: impl FnMut(usize)) {
+        let c = cell_of(self.sp, p);
+        for dz in -1..=1 {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let nc = c + IVec3::new(dx, dy, dz);
+                    if !in_grid(self.sp, nc) {
+                        continue;
+                    }
+                    let key = cell_key(self.sp, nc) as usize;
+                    (self.start[key]..self.end[key]).for_each(|j| f(j as usize));
+                }
+            }
+        }
+    }
+}
+
+/// `sph::density`: (density, pressure) per sorted slot.
+pub fn density(grid: &Grid, colliders: &[GpuCollider]) -> Vec<[f32; 2]> {
+    let sp = grid.sp;
+    let h = sp.h;
+    grid.pos
+        .par_iter()
+        .map(|pi| {
+            let p = pi.truncate();
+            let mut sum = 0.0;
+            grid.for_neighbours(p, |j| {
+                let r2 = (p - grid.pos[j].truncate()).length_squared();
+                if r2 < 4.0 * h * h {
+                    sum += kernel::w(r2.sqrt(), h);
+                }
+            });
+            let rho = sp.mass * sum + sp.rest_density * wall_density_fraction(sp, colliders, p);
+            [rho, sp.stiffness * (rho - sp.rest_density).max(0.0)]
+        })
+        .collect()
+}
+
+/// `sph::forces`: acceleration per sorted slot (external forces excluded).
+pub fn forces(
+    grid: &Grid,
+    vel: &[Vec4],
+    state: &[[f32; 2]],
+    colliders: &[GpuCollider],
+) -> Vec<Vec3> {
+    let sp = grid.sp;
+    let h = sp.h;
+    (0..grid.pos.len())
+        .into_par_iter()
+        .map(|i| {
+            let p = grid.pos[i].truncate();
+            let v = vel[i].truncate();
+            let [rho_i, p_i] = state[i];
+            let mut f_pressure = Vec3::ZERO;
+            let mut f_viscous = Vec3::ZERO;
+            grid.for_neighbours(p, |j| {
+                let d = p - grid.pos[j].truncate();
+                let r2 = d.length_squared();
+                if r2 >= 4.0 * h * h || r2 <= 0.0 {
+                    return;
+                }
+                let r = r2.sqrt();
+                let [rho_j, p_j] = state[j];
+                let grad = kernel::dw_pressure(r, h) / r * d;
+                f_pressure -= (p_i + p_j) / (2.0 * rho_j) * grad;
+                f_viscous += (vel[j].truncate() - v) / rho_j * kernel::lap(r, h);
+            });
+            let f = sp.mass * (f_pressure + sp.viscosity * f_viscous);
+            let walls = -p_i * wall_density_gradient(sp, colliders, p);
+            (f + walls) / rho_i + v3(sp.gravity)
+        })
+        .collect()
+}
+
+/// `sph::integrate` for one particle: new position and velocity.
+pub fn integrate(
+    sp: &SimParams,
+    colliders: &[GpuCollider],
+    mut p: Vec3,
+    v: Vec3,
+    accel: Vec3,
+) -> (Vec3, Vec3) {
+    let a = accel + pointer_accel(sp, p);
+    let mut v = v + a * sp.dt;
+    let speed = v.length();
+    if speed > sp.max_speed {
+        v *= sp.max_speed / speed;
+    }
+    p += v * sp.dt;
+    for c in colliders {
+        let s = collider_surface(sp, c, p);
+        if s.0 < 0.0 {
+            p -= s.0 * s.1;
+            v = collide(sp, v, s.1, v3(c.velocity));
+        }
+    }
+    let (lo, hi) = (v3(sp.box_min), v3(sp.box_max));
+    for k in 0..3 {
+        if p[k] < lo[k] {
+            p[k] = lo[k];
+            v = collide(sp, v, Vec3::AXES[k], Vec3::ZERO);
+        }
+        if p[k] > hi[k] {
+            p[k] = hi[k];
+            v = collide(sp, v, -Vec3::AXES[k], Vec3::ZERO);
+        }
+    }
+    (p, v)
+}
+
+fn collide(sp: &SimParams, v: Vec3, n: Vec3, wall_velocity: Vec3) -> Vec3 {
+    let rel = v - wall_velocity;
+    let vn = rel.dot(n);
+    if vn >= 0.0 {
+        return v;
+    }
+    let tangential = rel - vn * n;
+    wall_velocity + (1.0 - sp.friction) * tangential - sp.restitution * vn * n
+}
+
+fn pointer_accel(sp: &SimParams, p: Vec3) -> Vec3 {
+    if sp.pointer_strength == 0.0 {
+        return Vec3::ZERO;
+    }
+    let dir = v3(sp.pointer_dir);
+    let rel = p - v3(sp.pointer_origin);
+    let along = rel.dot(dir).max(0.0);
+    let radial = rel - along * dir;
+    let dist = radial.length();
+    if dist >= sp.pointer_radius || dist < 1e-6 {
+        return Vec3::ZERO;
+    }
+    sp.pointer_strength * (1.0 - dist / sp.pointer_radius) * (radial / dist)
+}
+
+/// Signed distance and outward normal of a collider at `p`.
+pub fn collider_surface(sp: &SimParams, c: &GpuCollider, p: Vec3) -> (f32, Vec3) {
+    let center = v3(c.prev_center).lerp(v3(c.center), sp.substep_alpha);
+    if c.kind == 1 {
+        let d = p - center;
+        let len = d.length();
+        let n = if len > 1e-12 { d / len } else { Vec3::Y };
+        return (len - c.half_extents[0], n);
+    }
+    let rot = glam::Quat::from_array(c.rotation);
+    let local = rot.conjugate() * (p - center);
+    let q = local.abs() - v3(c.half_extents);
+    let (dist, n_local) = if q.cmpgt(Vec3::ZERO).any() {
+        let outside = q.max(Vec3::ZERO);
+        let dist = outside.length();
+        (dist, local.signum() * outside / dist)
+    } else {
+        let dist = q.max_element();
+        let axis = if q.x >= q.y && q.x >= q.z {
+            0
+        } else if q.y >= q.z {
+            1
+        } else {
+            2
+        };
+        let sign = if local[axis] >= 0.0 { 1.0 } else { -1.0 };
+        (dist, Vec3::AXES[axis] * sign)
+    };
+    (dist, rot * n_local)
+}
+
+pub fn wall_density_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
+    let lo = (p - v3(sp.box_min)) / sp.h;
+    let hi = (v3(sp.box_max) - p) / sp.h;
+    let mut phi: f32 = (0..3).map(|k| kernel::wall_phi(lo[k]) + kernel::wall_phi(hi[k])).sum();
+    for c in colliders {
+        phi += kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h);
+    }
+    phi
+}
+
+pub fn wall_density_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
+    let lo = (p - v3(sp.box_min)) / sp.h;
+    let hi = (v3(sp.box_max) - p) / sp.h;
+    let k = 2.0 / sp.h;
+    let mut g = k * Vec3::new(
+        kernel::wall_g(hi.x) - kernel::wall_g(lo.x),
+        kernel::wall_g(hi.y) - kernel::wall_g(lo.y),
+        kernel::wall_g(hi.z) - kernel::wall_g(lo.z),
+    );
+    for c in colliders {
+        let (dist, n) = collider_surface(sp, c, p);
+        g -= k * kernel::wall_g(dist / sp.h) * n;
+    }
+    g
+}

@@ -1,0 +1,106 @@
+//! Opening a device without a window: the best adapter present, or the
+//! software ones on a machine without a GPU. `ONDE_BACKEND` chooses:
+//! `vulkan`, `gl`, `metal`, `dx12` or `auto` (the default: the best of all).
+
+use crate::FluidError;
+
+/// An adapter with the device and queue opened on it.
+pub struct Gpu {
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+}
+
+impl Gpu {
+    /// "llvmpipe (LLVM 15.0.6, 256 bits) on Vulkan", say.
+    pub fn describe(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} on {:?}", info.name, info.backend)
+    }
+}
+
+/// The backends `ONDE_BACKEND` asks for; an unknown value is an error.
+pub fn backends_from_env() -> Result<wgpu::Backends, FluidError> {
+    let value = std::env::var("ONDE_BACKEND").unwrap_or_default();
+    parse_backends(&value)
+}
+
+pub fn parse_backends(value: &str) -> Result<wgpu::Backends, FluidError> {
+    Ok(match value.trim().to_ascii_lowercase().as_str() {
+        "" | "auto" => wgpu::Backends::all(),
+        "vulkan" | "vk" => wgpu::Backends::VULKAN,
+        "gl" | "opengl" | "gles" => wgpu::Backends::GL,
+        "metal" => wgpu::Backends::METAL,
+        "dx12" => wgpu::Backends::DX12,
+        other => {
+            return Err(FluidError::InvalidParameter {
+                name: "ONDE_BACKEND",
+                value: other.to_string(),
+                allowed: "auto, vulkan, gl, metal or dx12",
+            });
+        }
+    })
+}
+
+pub fn instance(backends: wgpu::Backends) -> wgpu::Instance {
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+    desc.backends = backends;
+    wgpu::Instance::new(desc)
+}
+
+fn rank(info: &wgpu::AdapterInfo) -> (u8, u8) {
+    let kind = match info.device_type {
+        wgpu::DeviceType::DiscreteGpu => 4,
+        wgpu::DeviceType::IntegratedGpu => 3,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Cpu => 1,
+        wgpu::DeviceType::Other => 0,
+    };
+    let backend = match info.backend {
+        wgpu::Backend::Vulkan | wgpu::Backend::Metal | wgpu::Backend::Dx12 => 1,
+        _ => 0,
+    };
+    (kind, backend)
+}
+
+/// The best adapter among `backends`: a real GPU before a software one, a
+/// native API before OpenGL.
+pub fn best_adapter(instance: &wgpu::Instance, backends: wgpu::Backends) -> Option<wgpu::Adapter> {
+    let adapters = pollster::block_on(instance.enumerate_adapters(backends));
+    adapters.into_iter().max_by_key(|a| rank(&a.get_info()))
+}
+
+/// Features Onde uses when present: GPU timestamps for the stage timings.
+pub fn wanted_features(adapter: &wgpu::Adapter) -> wgpu::Features {
+    adapter.features() & wgpu::Features::TIMESTAMP_QUERY
+}
+
+/// Opens a device with everything the adapter allows (wgpu's defaults are
+/// below what the fluid needs: 12 storage buffers per stage, large buffers).
+pub fn open_device(adapter: &wgpu::Adapter) -> Result<(wgpu::Device, wgpu::Queue), FluidError> {
+    let desc = wgpu::DeviceDescriptor {
+        label: Some("onde"),
+        required_features: wanted_features(adapter),
+        required_limits: adapter.limits(),
+        experimental_features: wgpu::ExperimentalFeatures::disabled(),
+        memory_hints: wgpu::MemoryHints::Performance,
+        trace: wgpu::Trace::Off,
+    };
+    pollster::block_on(adapter.request_device(&desc))
+        .map_err(|e| FluidError::RequestDevice(e.to_string()))
+}
+
+/// A device without a window, from `ONDE_BACKEND` (default: the best).
+pub fn headless() -> Result<Gpu, FluidError> {
+    let backends = backends_from_env()?;
+    let instance = instance(backends);
+    let adapter = best_adapter(&instance, backends).ok_or_else(|| FluidError::NoAdapter {
+        tried: format!("backends {backends:?}"),
+    })?;
+    let (device, queue) = open_device(&adapter)?;
+    Ok(Gpu {
+        adapter,
+        device,
+        queue,
+    })
+}

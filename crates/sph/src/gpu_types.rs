@@ -1,0 +1,120 @@
+//! `#[repr(C)]` mirrors of the WGSL structs; `tests/layout.rs` checks them
+//! against naga's layout of the shaders.
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::{Collider, ColliderShape, DerivedParams, FluidParams, Pointer};
+
+/// `SimParams` in `shaders/sph/common.wgsl`: one per sub-step.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct SimParams {
+    pub box_min: [f32; 3],
+    pub cell_size: f32,
+    pub box_max: [f32; 3],
+    pub h: f32,
+    pub gravity: [f32; 3],
+    pub dt: f32,
+    pub grid_dims: [u32; 3],
+    pub num_particles: u32,
+    pub mass: f32,
+    pub rest_density: f32,
+    pub stiffness: f32,
+    pub viscosity: f32,
+    pub restitution: f32,
+    pub friction: f32,
+    pub max_speed: f32,
+    pub num_colliders: u32,
+    pub pointer_origin: [f32; 3],
+    pub pointer_radius: f32,
+    pub pointer_dir: [f32; 3],
+    pub pointer_strength: f32,
+    pub substep_alpha: f32,
+    pub _pad: [u32; 3],
+}
+
+impl SimParams {
+    pub fn new(
+        p: &FluidParams,
+        d: &DerivedParams,
+        num_particles: u32,
+        num_colliders: u32,
+        pointer: Option<Pointer>,
+    ) -> Self {
+        let pointer = pointer.unwrap_or(Pointer {
+            origin: glam::Vec3::ZERO,
+            direction: glam::Vec3::Z,
+            radius: 0.0,
+            strength: 0.0,
+        });
+        Self {
+            box_min: p.container.min.to_array(),
+            cell_size: d.cell_size,
+            box_max: p.container.max.to_array(),
+            h: d.h,
+            gravity: p.gravity.to_array(),
+            dt: 0.0,
+            grid_dims: d.grid_dims.to_array(),
+            num_particles,
+            mass: d.mass,
+            rest_density: p.rest_density,
+            stiffness: p.stiffness,
+            viscosity: p.viscosity,
+            restitution: p.restitution,
+            friction: p.friction,
+            max_speed: d.max_speed,
+            num_colliders,
+            pointer_origin: pointer.origin.to_array(),
+            pointer_radius: pointer.radius,
+            pointer_dir: pointer.direction.normalize_or_zero().to_array(),
+            pointer_strength: pointer.strength,
+            substep_alpha: 1.0,
+            _pad: [0; 3],
+        }
+    }
+}
+
+/// `Collider` in `shaders/sph/common.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct GpuCollider {
+    pub center: [f32; 3],
+    pub kind: u32,
+    pub half_extents: [f32; 3],
+    pub _pad0: u32,
+    pub rotation: [f32; 4],
+    pub prev_center: [f32; 3],
+    pub _pad1: u32,
+    pub velocity: [f32; 3],
+    pub _pad2: u32,
+}
+
+impl From<&Collider> for GpuCollider {
+    fn from(c: &Collider) -> Self {
+        let (kind, half_extents) = match c.shape {
+            ColliderShape::Box { half_extents } => (0, half_extents.to_array()),
+            ColliderShape::Sphere { radius } => (1, [radius, 0.0, 0.0]),
+        };
+        Self {
+            center: c.center.to_array(),
+            kind,
+            half_extents,
+            _pad0: 0,
+            rotation: c.rotation.normalize().to_array(),
+            prev_center: c.prev_center.to_array(),
+            _pad1: 0,
+            velocity: c.velocity.to_array(),
+            _pad2: 0,
+        }
+    }
+}
+
+/// `SortParams` in `shaders/sort/common.wgsl`: one per radix pass.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct SortParams {
+    pub n: u32,
+    pub shift: u32,
+    pub num_tiles: u32,
+    pub _pad: u32,
+}

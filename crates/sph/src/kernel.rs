@@ -1,0 +1,104 @@
+//! CPU copies of the kernel functions in `shaders/sph/common.wgsl`.
+
+use std::f32::consts::PI;
+
+/// Cubic spline K(r, h), support 2h.
+pub fn w(r: f32, h: f32) -> f32 {
+    let q = r / h;
+    let s = 1.0 / (PI * h * h * h);
+    if q < 1.0 {
+        s * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+    } else if q < 2.0 {
+        let t = 2.0 - q;
+        s * 0.25 * t * t * t
+    } else {
+        0.0
+    }
+}
+
+/// The true dK/dr.
+pub fn dw(r: f32, h: f32) -> f32 {
+    let q = r / h;
+    let s = 1.0 / (PI * h * h * h * h);
+    if q < 1.0 {
+        s * (-3.0 * q + 2.25 * q * q)
+    } else if q < 2.0 {
+        let t = 2.0 - q;
+        s * (-0.75 * t * t)
+    } else {
+        0.0
+    }
+}
+
+/// dK/dr used for pressure: the slope is held at its q = 2/3 value below 2/3.
+pub fn dw_pressure(r: f32, h: f32) -> f32 {
+    let q = r / h;
+    let s = 1.0 / (PI * h * h * h * h);
+    if q < 2.0 / 3.0 {
+        -s
+    } else if q < 1.0 {
+        s * (-3.0 * q + 2.25 * q * q)
+    } else if q < 2.0 {
+        let t = 2.0 - q;
+        s * (-0.75 * t * t)
+    } else {
+        0.0
+    }
+}
+
+/// Discrete Laplacian weight −2 (dK/dr) / r, never negative.
+pub fn lap(r: f32, h: f32) -> f32 {
+    let q = r / h;
+    let s = 1.0 / (PI * h * h * h * h * h);
+    if q < 1.0 {
+        -2.0 * s * (-3.0 + 2.25 * q)
+    } else if q < 2.0 {
+        let t = 2.0 - q;
+        2.0 * s * 0.75 * t * t / q
+    } else {
+        0.0
+    }
+}
+
+/// Fraction of the kernel's volume beyond a plane at distance δh.
+pub fn wall_phi(delta: f32) -> f32 {
+    let x = delta.max(0.0);
+    let (x2, x3) = (x * x, x * x * x);
+    if x < 1.0 {
+        x3 * x3 / 20.0 - 3.0 * x2 * x3 / 20.0 + x3 / 3.0 - 0.7 * x + 0.5
+    } else if x < 2.0 {
+        -x3 * x3 / 60.0 + 3.0 * x2 * x3 / 20.0 - 0.5 * x2 * x2 + 2.0 * x3 / 3.0 - 0.8 * x
+            + 8.0 / 15.0
+    } else {
+        0.0
+    }
+}
+
+/// −(dφ/dδ)/2: the kernel's mass on the plane at distance δh.
+pub fn wall_g(delta: f32) -> f32 {
+    let x = delta.max(0.0);
+    let x2 = x * x;
+    if x < 1.0 {
+        -0.15 * x2 * x2 * x + 0.375 * x2 * x2 - 0.5 * x2 + 0.35
+    } else if x < 2.0 {
+        0.05 * x2 * x2 * x - 0.375 * x2 * x2 + x2 * x - x2 + 0.4
+    } else {
+        0.0
+    }
+}
+
+/// Σ K over an infinite cubic lattice of spacing `s`, centred on a node:
+/// what a particle inside resting fluid sums to, per unit mass.
+pub fn lattice_sum(s: f32, h: f32) -> f32 {
+    let reach = (2.0 * h / s).ceil() as i32;
+    let mut sum = 0.0f64;
+    for z in -reach..=reach {
+        for y in -reach..=reach {
+            for x in -reach..=reach {
+                let r = s * ((x * x + y * y + z * z) as f32).sqrt();
+                sum += w(r, h) as f64;
+            }
+        }
+    }
+    sum as f32
+}

@@ -1,0 +1,218 @@
+use glam::{UVec3, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::check_range;
+use crate::{FluidError, kernel};
+
+/// Most sub-steps one `step` may take; the uniform buffer has a slot each.
+pub const MAX_SUBSTEPS: u32 = 64;
+/// Most grid cells: cell keys must sort in at most 24 bits (6 radix passes).
+pub const MAX_CELLS: u64 = 1 << 24;
+
+/// Axis-aligned box (m).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Aabb {
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+impl Aabb {
+    pub fn new(min: Vec3, max: Vec3) -> Self {
+        Self { min, max }
+    }
+    pub fn size(&self) -> Vec3 {
+        self.max - self.min
+    }
+    pub fn contains(&self, p: Vec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+}
+
+/// Physical and numerical parameters of a fluid, in SI units.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FluidParams {
+    /// Distance between particles at rest (m); the particle mass follows.
+    pub particle_spacing: f32,
+    /// Smoothing length h over spacing; the kernel reaches 2h.
+    pub smoothing_ratio: f32,
+    /// ρ0 (kg/m³).
+    pub rest_density: f32,
+    /// k in p = k(ρ − ρ0) (Pa·m³/kg = m²/s²); √k is the speed of sound.
+    pub stiffness: f32,
+    /// Dynamic viscosity η (Pa·s).
+    pub viscosity: f32,
+    /// m/s².
+    pub gravity: Vec3,
+    /// The box the fluid never leaves.
+    pub container: Aabb,
+    /// Fraction of normal speed kept when bouncing off a solid, 0..=1.
+    pub restitution: f32,
+    /// Fraction of tangential speed lost on contact with a solid, 0..=1.
+    pub friction: f32,
+    /// Courant number λ in dt ≤ λ h / c.
+    pub cfl: f32,
+    /// Upper bound on sub-steps per `step`; beyond it the fluid slows down
+    /// (simulated time lags wall time) instead of taking unsafe steps.
+    pub max_substeps: u32,
+}
+
+impl Default for FluidParams {
+    fn default() -> Self {
+        Self {
+            particle_spacing: 0.04,
+            smoothing_ratio: 1.2,
+            rest_density: 1000.0,
+            stiffness: 400.0,
+            viscosity: 0.5,
+            gravity: Vec3::new(0.0, -9.81, 0.0),
+            container: Aabb::new(Vec3::ZERO, Vec3::new(1.6, 1.0, 0.8)),
+            restitution: 0.0,
+            friction: 0.1,
+            cfl: 0.4,
+            max_substeps: 16,
+        }
+    }
+}
+
+/// Quantities that follow from [`FluidParams`], computed once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DerivedParams {
+    /// Smoothing length h (m).
+    pub h: f32,
+    /// Particle mass (kg): ρ0 s³, calibrated so that a particle inside a
+    /// resting lattice of spacing s sums to exactly ρ0.
+    pub mass: f32,
+    /// Speed of sound √k (m/s).
+    pub sound_speed: f32,
+    /// Speed cap (m/s), = sound speed.
+    pub max_speed: f32,
+    /// Largest stable sub-step (s): min of the acoustic CFL λh/c, the force
+    /// bound 0.25 √(h/|g|) and the viscous bound 0.125 h² ρ0 / η.
+    pub max_dt: f32,
+    /// Grid cell side, = kernel support 2h (m).
+    pub cell_size: f32,
+    pub grid_dims: UVec3,
+}
+
+impl DerivedParams {
+    pub fn num_cells(&self) -> u32 {
+        self.grid_dims.x * self.grid_dims.y * self.grid_dims.z
+    }
+    /// Bits in use by a cell key; the sort sorts only these.
+    pub fn key_bits(&self) -> u32 {
+        32 - (self.num_cells().max(2) - 1).leading_zeros()
+    }
+}
+
+impl FluidParams {
+    /// Checks every field, naming the first that is out of range.
+    pub fn validate(&self) -> Result<(), FluidError> {
+        check_range(
+            "particle_spacing",
+            self.particle_spacing,
+            1e-3,
+            10.0,
+            "0.001 ..= 10 m",
+        )?;
+        check_range(
+            "smoothing_ratio",
+            self.smoothing_ratio,
+            1.0,
+            2.0,
+            "1.0 ..= 2.0",
+        )?;
+        check_range(
+            "rest_density",
+            self.rest_density,
+            1.0,
+            1e5,
+            "1 ..= 100000 kg/m³",
+        )?;
+        check_range(
+            "stiffness",
+            self.stiffness,
+            1e-3,
+            1e7,
+            "0.001 ..= 1e7 m²/s² (> 0)",
+        )?;
+        check_range("viscosity", self.viscosity, 0.0, 1e4, "0 ..= 10000 Pa·s")?;
+        for g in self.gravity.to_array() {
+            check_range("gravity", g, -1e3, 1e3, "each component in -1000 ..= 1000 m/s²")?;
+        }
+        let c = self.container;
+        for v in c.min.to_array().into_iter().chain(c.max.to_array()) {
+            check_range("container", v, -1e4, 1e4, "finite corners within ±10000 m")?;
+        }
+        let h = self.particle_spacing * self.smoothing_ratio;
+        if c.size().min_element() < 2.0 * h {
+            return Err(FluidError::InvalidParameter {
+                name: "container",
+                value: format!("{:?} .. {:?}", c.min, c.max),
+                allowed: "max > min on every axis, each side at least the kernel support 2h",
+            });
+        }
+        check_range("restitution", self.restitution, 0.0, 1.0, "0 ..= 1")?;
+        check_range("friction", self.friction, 0.0, 1.0, "0 ..= 1")?;
+        check_range("cfl", self.cfl, 0.01, 1.0, "0.01 ..= 1")?;
+        if !(1..=MAX_SUBSTEPS).contains(&self.max_substeps) {
+            return Err(FluidError::InvalidParameter {
+                name: "max_substeps",
+                value: self.max_substeps.to_string(),
+                allowed: "1 ..= 64",
+            });
+        }
+        let cells = grid_dims(&c, 2.0 * h).as_u64vec3();
+        let total = cells.x * cells.y * cells.z;
+        if total > MAX_CELLS {
+            return Err(FluidError::GridTooLarge {
+                cells: total,
+                max: MAX_CELLS,
+            });
+        }
+        Ok(())
+    }
+
+    /// Validates, then derives h, mass, time-step bound and grid.
+    pub fn derive(&self) -> Result<DerivedParams, FluidError> {
+        self.validate()?;
+        let s = self.particle_spacing;
+        let h = s * self.smoothing_ratio;
+        let mass = self.rest_density / kernel::lattice_sum(s, h);
+        let c = self.stiffness.sqrt();
+        let mut max_dt = self.cfl * h / c;
+        let g = self.gravity.length();
+        if g > 0.0 {
+            max_dt = max_dt.min(0.25 * (h / g).sqrt());
+        }
+        if self.viscosity > 0.0 {
+            max_dt = max_dt.min(0.125 * h * h * self.rest_density / self.viscosity);
+        }
+        Ok(DerivedParams {
+            h,
+            mass,
+            sound_speed: c,
+            max_speed: c,
+            max_dt,
+            cell_size: 2.0 * h,
+            grid_dims: grid_dims(&self.container, 2.0 * h),
+        })
+    }
+}
+
+fn grid_dims(container: &Aabb, cell: f32) -> UVec3 {
+    let d = (container.size() / cell).ceil().max(Vec3::ONE);
+    // clamp before the cast so a silly container cannot overflow
+    d.min(Vec3::splat(1e6)).as_uvec3()
+}
+
+/// Sub-steps and their length for a frame of `dt` seconds: as many equal
+/// sub-steps as the stability bound needs, at most `max_substeps`. When the
+/// cap bites, the simulated time is shorter than `dt`.
+pub fn substeps(dt: f32, max_dt: f32, max_substeps: u32) -> (u32, f32) {
+    if !(dt.is_finite() && dt > 0.0) {
+        return (0, 0.0);
+    }
+    let n = ((dt / max_dt).ceil() as u32).clamp(1, max_substeps);
+    (n, (dt / n as f32).min(max_dt))
+}

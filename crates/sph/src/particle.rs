@@ -1,0 +1,96 @@
+use glam::{Quat, Vec3};
+
+use crate::FluidError;
+
+/// The most colliders one fluid takes; their buffer is sized for this.
+pub const MAX_COLLIDERS: usize = 64;
+
+/// Initial state of one particle (SI units: m, m/s).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Particle {
+    pub position: Vec3,
+    pub velocity: Vec3,
+}
+
+/// One particle as read back: state plus the density (kg/m³) and pressure
+/// (Pa) of the last sub-step.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ParticleState {
+    pub position: Vec3,
+    pub velocity: Vec3,
+    pub density: f32,
+    pub pressure: f32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ColliderShape {
+    /// Oriented box, half sizes along its local axes (m).
+    Box { half_extents: Vec3 },
+    Sphere { radius: f32 },
+}
+
+/// A solid the fluid cannot enter. It may move between frames: sub-steps
+/// interpolate its centre from `prev_center` to `center`, and `velocity` is
+/// what the fluid's no-penetration and friction are relative to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Collider {
+    pub shape: ColliderShape,
+    pub center: Vec3,
+    pub rotation: Quat,
+    pub prev_center: Vec3,
+    pub velocity: Vec3,
+}
+
+impl Collider {
+    /// A collider at rest.
+    pub fn fixed(shape: ColliderShape, center: Vec3, rotation: Quat) -> Self {
+        Self {
+            shape,
+            center,
+            rotation,
+            prev_center: center,
+            velocity: Vec3::ZERO,
+        }
+    }
+
+    pub(crate) fn validate(&self, index: usize) -> Result<(), FluidError> {
+        let bad = |reason: &str| FluidError::InvalidCollider {
+            index,
+            reason: reason.to_string(),
+        };
+        let finite = self.center.is_finite()
+            && self.prev_center.is_finite()
+            && self.velocity.is_finite()
+            && self.rotation.is_finite();
+        if !finite {
+            return Err(bad("centre, velocity and rotation must be finite"));
+        }
+        if (self.rotation.length() - 1.0).abs() > 1e-3 {
+            return Err(bad("rotation must be a unit quaternion"));
+        }
+        match self.shape {
+            ColliderShape::Box { half_extents } => {
+                if !(half_extents.is_finite() && half_extents.min_element() > 0.0) {
+                    return Err(bad("box half extents must be finite and > 0"));
+                }
+            }
+            ColliderShape::Sphere { radius } => {
+                if !(radius.is_finite() && radius > 0.0) {
+                    return Err(bad("sphere radius must be finite and > 0"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The interaction force: particles within `radius` of the ray from
+/// `origin` along `direction` are accelerated away from it (`strength` > 0,
+/// push) or towards it (< 0, pull), in m/s², fading linearly to the radius.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pointer {
+    pub origin: Vec3,
+    pub direction: Vec3,
+    pub radius: f32,
+    pub strength: f32,
+}

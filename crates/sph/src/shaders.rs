@@ -1,0 +1,81 @@
+//! The WGSL sources, one kernel per file, each composed with the shared
+//! file it needs. File name = pipeline label: `sph::density` lives in
+//! `shaders/sph/density.wgsl`.
+
+macro_rules! shader {
+    ($path:literal) => {
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shaders/", $path))
+    };
+}
+
+pub const SPH_COMMON: &str = shader!("sph/common.wgsl");
+pub const SORT_COMMON: &str = shader!("sort/common.wgsl");
+
+/// A compute kernel: its pipeline label, its file under `shaders/`, the
+/// shared prelude it is compiled with, and its own source.
+#[derive(Clone, Copy, Debug)]
+pub struct Kernel {
+    pub label: &'static str,
+    pub file: &'static str,
+    pub prelude: &'static str,
+    pub source: &'static str,
+}
+
+impl Kernel {
+    pub fn composed(&self) -> String {
+        format!("{}\n{}", self.prelude, self.source)
+    }
+}
+
+macro_rules! kernel {
+    ($label:literal, $file:literal, $prelude:expr) => {
+        Kernel {
+            label: $label,
+            file: $file,
+            prelude: $prelude,
+            source: shader!($file),
+        }
+    };
+}
+
+pub const HASH: Kernel = kernel!("sph::hash", "sph/hash.wgsl", SPH_COMMON);
+pub const RANGES: Kernel = kernel!("sph::ranges", "sph/ranges.wgsl", SPH_COMMON);
+pub const REORDER: Kernel = kernel!("sph::reorder", "sph/reorder.wgsl", SPH_COMMON);
+pub const DENSITY: Kernel = kernel!("sph::density", "sph/density.wgsl", SPH_COMMON);
+pub const FORCES: Kernel = kernel!("sph::forces", "sph/forces.wgsl", SPH_COMMON);
+pub const INTEGRATE: Kernel = kernel!("sph::integrate", "sph/integrate.wgsl", SPH_COMMON);
+pub const SORT_COUNT: Kernel = kernel!("sort::count", "sort/count.wgsl", SORT_COMMON);
+pub const SORT_SCAN: Kernel = kernel!("sort::scan", "sort/scan.wgsl", SORT_COMMON);
+pub const SORT_SCATTER: Kernel = kernel!("sort::scatter", "sort/scatter.wgsl", SORT_COMMON);
+
+/// Every compute kernel of the crate.
+pub const ALL: &[Kernel] = &[
+    HASH,
+    RANGES,
+    REORDER,
+    DENSITY,
+    FORCES,
+    INTEGRATE,
+    SORT_COUNT,
+    SORT_SCAN,
+    SORT_SCATTER,
+];
+
+pub(crate) fn compute_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    kernel: &Kernel,
+) -> wgpu::ComputePipeline {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(kernel.label),
+        source: wgpu::ShaderSource::Wgsl(kernel.composed().into()),
+    });
+    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(kernel.label),
+        layout: Some(layout),
+        module: &module,
+        entry_point: Some("main"),
+        compilation_options: Default::default(),
+        cache: None,
+    })
+}

@@ -1,0 +1,210 @@
+//! A general GPU key–value radix sort: stable, any length, only the key
+//! bits in use. Reduce-then-scan with 4-bit digits: per pass, `sort::count`
+//! builds a histogram per tile of 1024, `sort::scan` turns the histograms into
+//! output offsets, `sort::scatter` writes each pair to its slot. Nothing
+//! depends on the subgroup size or on workgroups waiting for each other.
+
+use crate::gpu_types::SortParams;
+use crate::shaders::{self, compute_pipeline};
+
+const TILE: u32 = 1024;
+const RADIX: u32 = 16;
+const DIGIT_BITS: u32 = 4;
+const MAX_PASSES: u32 = 8;
+const SLOT: u64 = 256; // uniform dynamic-offset alignment guaranteed everywhere
+
+/// The most pairs one sort takes: one tile per workgroup, and the dispatch
+/// limit of 65535 workgroups.
+pub const MAX_LEN: u32 = TILE * 65535;
+
+/// Sort pipelines and scratch space for up to `capacity` pairs.
+pub struct RadixSort {
+    capacity: u32,
+    layout: wgpu::BindGroupLayout,
+    count: wgpu::ComputePipeline,
+    scan: wgpu::ComputePipeline,
+    scatter: wgpu::ComputePipeline,
+    params: wgpu::Buffer,
+    counts: wgpu::Buffer,
+    keys_alt: wgpu::Buffer,
+    vals_alt: wgpu::Buffer,
+    n: u32,
+    passes: u32,
+}
+
+/// Bind groups sorting one pair of caller buffers in place.
+pub struct SortBinding {
+    keys: wgpu::Buffer,
+    vals: wgpu::Buffer,
+    forward: wgpu::BindGroup,
+    backward: wgpu::BindGroup,
+}
+
+fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+impl RadixSort {
+    /// `capacity` must be at most [`MAX_LEN`] and fit the device's buffers.
+    pub fn new(device: &wgpu::Device, capacity: u32) -> Self {
+        let capacity = capacity.clamp(1, MAX_LEN);
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("sort"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: true,
+                        min_binding_size: wgpu::BufferSize::new(size_of::<SortParams>() as u64),
+                    },
+                    count: None,
+                },
+                storage(1, true),
+                storage(2, true),
+                storage(3, false),
+                storage(4, false),
+                storage(5, false),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("sort"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let buffer = |label, size: u64, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let scratch = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
+        let tiles = capacity.div_ceil(TILE) as u64;
+        Self {
+            capacity,
+            count: compute_pipeline(device, &pipeline_layout, &shaders::SORT_COUNT),
+            scan: compute_pipeline(device, &pipeline_layout, &shaders::SORT_SCAN),
+            scatter: compute_pipeline(device, &pipeline_layout, &shaders::SORT_SCATTER),
+            layout,
+            params: buffer(
+                "sort::params",
+                SLOT * MAX_PASSES as u64,
+                wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            ),
+            counts: buffer("sort::counts", 4 * RADIX as u64 * tiles, scratch),
+            keys_alt: buffer("sort::keys_alt", 4 * capacity as u64, scratch),
+            vals_alt: buffer("sort::vals_alt", 4 * capacity as u64, scratch),
+            n: 0,
+            passes: 0,
+        }
+    }
+
+    pub fn capacity(&self) -> u32 {
+        self.capacity
+    }
+
+    /// Bind groups for sorting `keys`/`vals` (STORAGE | COPY_DST, at least
+    /// `capacity` u32 each).
+    pub fn bind(&self, device: &wgpu::Device, keys: &wgpu::Buffer, vals: &wgpu::Buffer) -> SortBinding {
+        let group = |label, ki: &wgpu::Buffer, vi: &wgpu::Buffer, ko: &wgpu::Buffer, vo: &wgpu::Buffer| {
+            let entries: Vec<wgpu::BindGroupEntry> = [
+                wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &self.params,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(size_of::<SortParams>() as u64),
+                }),
+                ki.as_entire_binding(),
+                vi.as_entire_binding(),
+                ko.as_entire_binding(),
+                vo.as_entire_binding(),
+                self.counts.as_entire_binding(),
+            ]
+            .into_iter()
+            .enumerate()
+            .map(|(i, resource)| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource,
+            })
+            .collect();
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout: &self.layout,
+                entries: &entries,
+            })
+        };
+        SortBinding {
+            forward: group("sort::forward", keys, vals, &self.keys_alt, &self.vals_alt),
+            backward: group("sort::backward", &self.keys_alt, &self.vals_alt, keys, vals),
+            keys: keys.clone(),
+            vals: vals.clone(),
+        }
+    }
+
+    /// Sets how many pairs the next sorts take and how many low key bits
+    /// they sort (1..=32; keys must be below 2^bits).
+    pub fn prepare(&mut self, queue: &wgpu::Queue, n: u32, key_bits: u32) {
+        let n = n.min(self.capacity);
+        let passes = key_bits.clamp(1, 32).div_ceil(DIGIT_BITS);
+        let mut bytes = vec![0u8; (SLOT * MAX_PASSES as u64) as usize];
+        for p in 0..passes {
+            let sp = SortParams {
+                n,
+                shift: p * DIGIT_BITS,
+                num_tiles: n.div_ceil(TILE),
+                _pad: 0,
+            };
+            let at = (p as u64 * SLOT) as usize;
+            bytes[at..at + size_of::<SortParams>()].copy_from_slice(bytemuck::bytes_of(&sp));
+        }
+        queue.write_buffer(&self.params, 0, &bytes);
+        self.n = n;
+        self.passes = passes;
+    }
+
+    /// Records the sort; after it, the binding's buffers hold the pairs in
+    /// key order, equal keys in their original order.
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        binding: &SortBinding,
+        timestamps: Option<wgpu::ComputePassTimestampWrites>,
+    ) {
+        if self.n == 0 {
+            return;
+        }
+        let tiles = self.n.div_ceil(TILE);
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("sort"),
+                timestamp_writes: timestamps,
+            });
+            for p in 0..self.passes {
+                let group = if p % 2 == 0 { &binding.forward } else { &binding.backward };
+                pass.set_bind_group(0, group, &[(p as u64 * SLOT) as u32]);
+                pass.set_pipeline(&self.count);
+                pass.dispatch_workgroups(tiles, 1, 1);
+                pass.set_pipeline(&self.scan);
+                pass.dispatch_workgroups(1, 1, 1);
+                pass.set_pipeline(&self.scatter);
+                pass.dispatch_workgroups(tiles, 1, 1);
+            }
+        }
+        if self.passes % 2 == 1 {
+            let bytes = 4 * self.n as u64;
+            encoder.copy_buffer_to_buffer(&self.keys_alt, 0, &binding.keys, 0, bytes);
+            encoder.copy_buffer_to_buffer(&self.vals_alt, 0, &binding.vals, 0, bytes);
+        }
+    }
+}

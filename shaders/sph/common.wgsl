@@ -1,0 +1,236 @@
+// Shared by every sph::* kernel: the step parameters, the bindings, the
+// cubic-spline kernel and the analytic wall terms. Mirrors crates/sph/src/cpu.
+
+struct SimParams {
+    box_min: vec3<f32>,
+    cell_size: f32,         // 2h: one cell = kernel support, so 27 cells cover it
+    box_max: vec3<f32>,
+    h: f32,
+    gravity: vec3<f32>,
+    dt: f32,
+    grid_dims: vec3<u32>,
+    num_particles: u32,
+    mass: f32,
+    rest_density: f32,
+    stiffness: f32,
+    viscosity: f32,
+    restitution: f32,
+    friction: f32,
+    max_speed: f32,
+    num_colliders: u32,
+    pointer_origin: vec3<f32>,
+    pointer_radius: f32,
+    pointer_dir: vec3<f32>,
+    pointer_strength: f32,  // m/s², > 0 pushes away from the ray, < 0 pulls
+    substep_alpha: f32,     // where this sub-step ends inside the frame, (0, 1]
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+struct Collider {
+    center: vec3<f32>,
+    kind: u32,              // 0 = oriented box, 1 = sphere
+    half_extents: vec3<f32>,// box half sizes; sphere radius in .x
+    _pad0: u32,
+    rotation: vec4<f32>,    // unit quaternion (x, y, z, w), local → world
+    prev_center: vec3<f32>, // centre at the start of the frame (sub-steps interpolate)
+    _pad1: u32,
+    velocity: vec3<f32>,
+    _pad2: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read_write> positions: array<vec4<f32>>;   // xyz, w = density
+@group(0) @binding(2) var<storage, read_write> velocities: array<vec4<f32>>;  // xyz, w = pressure
+@group(0) @binding(3) var<storage, read_write> ext_forces: array<vec4<f32>>;  // N, per particle
+@group(0) @binding(4) var<storage, read_write> keys: array<u32>;
+@group(0) @binding(5) var<storage, read_write> order: array<u32>;             // sorted slot → particle
+@group(0) @binding(6) var<storage, read_write> sorted_pos: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> sorted_vel: array<vec4<f32>>;
+@group(0) @binding(8) var<storage, read_write> sorted_state: array<vec2<f32>>; // density, pressure
+@group(0) @binding(9) var<storage, read_write> sorted_accel: array<vec4<f32>>;
+@group(0) @binding(10) var<storage, read_write> cell_start: array<u32>;
+@group(0) @binding(11) var<storage, read_write> cell_end: array<u32>;
+@group(0) @binding(12) var<storage, read_write> colliders: array<Collider>;
+
+const WG: u32 = 64u;
+const PI: f32 = 3.14159265358979;
+
+// 2D dispatch so more than 65535 * 64 particles fit the dispatch limits.
+fn particle_index(gid: vec3<u32>, nwg: vec3<u32>) -> u32 {
+    return gid.x + gid.y * nwg.x * WG;
+}
+
+fn cell_of(p: vec3<f32>) -> vec3<i32> {
+    let c = vec3<i32>(floor((p - params.box_min) / params.cell_size));
+    return clamp(c, vec3<i32>(0), vec3<i32>(params.grid_dims) - 1);
+}
+
+// Collision-free hash: the container bounds the domain, so the linear cell
+// index is a perfect hash and neighbouring cells never alias.
+fn cell_key(c: vec3<i32>) -> u32 {
+    let d = params.grid_dims;
+    return u32(c.x) + d.x * (u32(c.y) + d.y * u32(c.z));
+}
+
+fn in_grid(c: vec3<i32>) -> bool {
+    return all(c >= vec3<i32>(0)) && all(c < vec3<i32>(params.grid_dims));
+}
+
+// Cubic spline, support 2h, normalised in 3D by 1/(pi h^3).
+fn kernel_w(r: f32, h: f32) -> f32 {
+    let q = r / h;
+    let s = 1.0 / (PI * h * h * h);
+    if q < 1.0 {
+        return s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    }
+    if q < 2.0 {
+        let t = 2.0 - q;
+        return s * 0.25 * t * t * t;
+    }
+    return 0.0;
+}
+
+// dK/dr for the pressure force, with the slope held at its q = 2/3 value
+// below 2/3 (Thomas & Couchman): the true slope vanishes at r -> 0, which
+// lets close pairs clump; the held slope keeps them apart.
+fn kernel_dw_pressure(r: f32, h: f32) -> f32 {
+    let q = r / h;
+    let s = 1.0 / (PI * h * h * h * h);
+    if q < 2.0 / 3.0 {
+        return -s;
+    }
+    if q < 1.0 {
+        return s * (-3.0 * q + 2.25 * q * q);
+    }
+    if q < 2.0 {
+        let t = 2.0 - q;
+        return s * (-0.75 * t * t);
+    }
+    return 0.0;
+}
+
+// Discrete SPH Laplacian weight -2 (dK/dr) / r, >= 0 everywhere, so the
+// viscous term only ever pulls velocities together (never pumps energy in,
+// unlike the cubic spline's own Laplacian, which is negative for q < 1).
+fn kernel_lap(r: f32, h: f32) -> f32 {
+    let q = r / h;
+    let s = 1.0 / (PI * h * h * h * h * h);
+    if q < 1.0 {
+        return -2.0 * s * (-3.0 + 2.25 * q);
+    }
+    if q < 2.0 {
+        let t = 2.0 - q;
+        return 2.0 * s * 0.75 * t * t / q;
+    }
+    return 0.0;
+}
+
+// Volume fraction of the kernel that lies beyond a plane at distance d
+// (delta = d / h): the density a wall of rest fluid would add, / rest density.
+fn wall_phi(delta: f32) -> f32 {
+    let x = max(delta, 0.0);
+    let x2 = x * x;
+    let x3 = x2 * x;
+    if x < 1.0 {
+        return x3 * x3 / 20.0 - 3.0 * x2 * x3 / 20.0 + x3 / 3.0 - 0.7 * x + 0.5;
+    }
+    if x < 2.0 {
+        return -x3 * x3 / 60.0 + 3.0 * x2 * x3 / 20.0 - 0.5 * x2 * x2 + 2.0 * x3 / 3.0 - 0.8 * x + 8.0 / 15.0;
+    }
+    return 0.0;
+}
+
+// -d(phi)/d(delta) / 2: the kernel mass on the plane at distance delta.
+fn wall_g(delta: f32) -> f32 {
+    let x = max(delta, 0.0);
+    let x2 = x * x;
+    if x < 1.0 {
+        return -0.15 * x2 * x2 * x + 0.375 * x2 * x2 - 0.5 * x2 + 0.35;
+    }
+    if x < 2.0 {
+        return 0.05 * x2 * x2 * x - 0.375 * x2 * x2 + x2 * x - x2 + 0.4;
+    }
+    return 0.0;
+}
+
+fn quat_rotate(q: vec4<f32>, v: vec3<f32>) -> vec3<f32> {
+    let t = 2.0 * cross(q.xyz, v);
+    return v + q.w * t + cross(q.xyz, t);
+}
+
+fn quat_conj(q: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(-q.xyz, q.w);
+}
+
+struct Surface {
+    dist: f32,          // signed distance, < 0 inside the solid
+    normal: vec3<f32>,  // outward unit normal at the closest surface point
+}
+
+fn collider_center(c: Collider) -> vec3<f32> {
+    return mix(c.prev_center, c.center, params.substep_alpha);
+}
+
+fn collider_surface(c: Collider, p: vec3<f32>) -> Surface {
+    let center = collider_center(c);
+    if c.kind == 1u {
+        let d = p - center;
+        let len = length(d);
+        var n = vec3<f32>(0.0, 1.0, 0.0);
+        if len > 1e-12 {
+            n = d / len;
+        }
+        return Surface(len - c.half_extents.x, n);
+    }
+    let local = quat_rotate(quat_conj(c.rotation), p - center);
+    let q = abs(local) - c.half_extents;
+    var n_local: vec3<f32>;
+    var dist: f32;
+    if any(q > vec3<f32>(0.0)) {
+        let outside = max(q, vec3<f32>(0.0));
+        dist = length(outside);
+        n_local = sign(local) * outside / dist;
+    } else {
+        // inside: leave through the nearest face
+        dist = max(q.x, max(q.y, q.z));
+        if q.x >= q.y && q.x >= q.z {
+            n_local = vec3<f32>(select(-1.0, 1.0, local.x >= 0.0), 0.0, 0.0);
+        } else if q.y >= q.z {
+            n_local = vec3<f32>(0.0, select(-1.0, 1.0, local.y >= 0.0), 0.0);
+        } else {
+            n_local = vec3<f32>(0.0, 0.0, select(-1.0, 1.0, local.z >= 0.0));
+        }
+    }
+    return Surface(dist, quat_rotate(c.rotation, n_local));
+}
+
+// Density from the container walls and solid colliders, treated locally as
+// planes of rest fluid (a mirrored half-space), in units of rest density.
+fn wall_density_fraction(p: vec3<f32>) -> f32 {
+    let h = params.h;
+    let lo = (p - params.box_min) / h;
+    let hi = (params.box_max - p) / h;
+    var phi = wall_phi(lo.x) + wall_phi(lo.y) + wall_phi(lo.z)
+            + wall_phi(hi.x) + wall_phi(hi.y) + wall_phi(hi.z);
+    for (var c = 0u; c < params.num_colliders; c++) {
+        let s = collider_surface(colliders[c], p);
+        phi += wall_phi(s.dist / h);
+    }
+    return phi;
+}
+
+// Gradient of the wall volume fraction (points into the walls).
+fn wall_density_gradient(p: vec3<f32>) -> vec3<f32> {
+    let h = params.h;
+    let lo = (p - params.box_min) / h;
+    let hi = (params.box_max - p) / h;
+    let k = 2.0 / h;
+    var g = k * vec3<f32>(wall_g(hi.x) - wall_g(lo.x), wall_g(hi.y) - wall_g(lo.y), wall_g(hi.z) - wall_g(lo.z));
+    for (var c = 0u; c < params.num_colliders; c++) {
+        let s = collider_surface(colliders[c], p);
+        g -= k * wall_g(s.dist / h) * s.normal;
+    }
+    return g;
+}

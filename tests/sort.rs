@@ -1,0 +1,100 @@
+//! The GPU radix sort against `sort_by_key` (stable).
+
+mod common;
+
+use common::{Rng, gpu};
+use onde_sph::read_buffer;
+use onde_sph::sort::RadixSort;
+use wgpu::util::DeviceExt;
+
+fn gpu_sort(keys: &[u32], bits: u32) -> (Vec<u32>, Vec<u32>) {
+    let g = gpu();
+    let n = keys.len() as u32;
+    let vals: Vec<u32> = (0..n).collect();
+    let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
+    // at least one element: zero-sized bindings are not allowed
+    let pad = |v: &[u32]| if v.is_empty() { vec![0u32] } else { v.to_vec() };
+    let kb = g.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("test keys"),
+        contents: bytemuck::cast_slice(&pad(keys)),
+        usage,
+    });
+    let vb = g.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("test vals"),
+        contents: bytemuck::cast_slice(&pad(&vals)),
+        usage,
+    });
+    let mut sorter = RadixSort::new(&g.device, n);
+    sorter.prepare(&g.queue, n, bits);
+    let binding = sorter.bind(&g.device, &kb, &vb);
+    let mut enc = g.device.create_command_encoder(&Default::default());
+    sorter.encode(&mut enc, &binding, None);
+    g.queue.submit([enc.finish()]);
+    let mut k: Vec<u32> = read_buffer(&g.device, &g.queue, &kb).unwrap();
+    let mut v: Vec<u32> = read_buffer(&g.device, &g.queue, &vb).unwrap();
+    k.truncate(keys.len());
+    v.truncate(keys.len());
+    (k, v)
+}
+
+fn reference(keys: &[u32]) -> (Vec<u32>, Vec<u32>) {
+    let mut pairs: Vec<(u32, u32)> = keys.iter().copied().zip(0..).collect();
+    pairs.sort_by_key(|p| p.0);
+    pairs.into_iter().unzip()
+}
+
+fn check(n: usize, bits: u32, distinct: u32, seed: u64) {
+    let mut rng = Rng(seed);
+    let mask = if bits == 32 { u32::MAX } else { (1 << bits) - 1 };
+    let keys: Vec<u32> = (0..n)
+        .map(|_| (rng.next_u32() % distinct.max(1)).wrapping_mul(2654435761) & mask)
+        .collect();
+    let (k, v) = gpu_sort(&keys, bits);
+    let (rk, rv) = reference(&keys);
+    assert_eq!(k, rk, "keys differ for n = {n}, bits = {bits}");
+    assert_eq!(v, rv, "values (stability) differ for n = {n}, bits = {bits}");
+}
+
+const SIZES: [usize; 8] = [0, 1, 255, 256, 257, 4097, 100_003, 1_048_576];
+
+#[test]
+fn random_full_width_keys() {
+    for (i, n) in SIZES.into_iter().enumerate() {
+        check(n, 32, u32::MAX, 1 + i as u64);
+    }
+}
+
+#[test]
+fn heavily_duplicated_keys() {
+    for (i, n) in SIZES.into_iter().enumerate() {
+        check(n, 32, 7, 100 + i as u64);
+    }
+}
+
+#[test]
+fn only_the_bits_in_use() {
+    // 13 bits: an odd number of 4-bit passes, which ends in the scratch buffers
+    for (i, n) in [1000usize, 65_537].into_iter().enumerate() {
+        check(n, 13, 1 << 13, 200 + i as u64);
+        check(n, 4, 16, 300 + i as u64);
+    }
+}
+
+#[test]
+fn all_keys_equal_keeps_order() {
+    let keys = vec![42u32; 5000];
+    let (k, v) = gpu_sort(&keys, 8);
+    assert!(k.iter().all(|&x| x == 42));
+    assert_eq!(v, (0..5000).collect::<Vec<u32>>());
+}
+
+#[test]
+fn already_sorted_and_reversed() {
+    let up: Vec<u32> = (0..70_000).collect();
+    let down: Vec<u32> = (0..70_000).rev().collect();
+    for keys in [up, down] {
+        let (k, v) = gpu_sort(&keys, 17);
+        let (rk, rv) = reference(&keys);
+        assert_eq!((k, v), (rk, rv));
+    }
+}
