@@ -1,5 +1,10 @@
-// sph::forces — Müller's symmetric pressure and the viscous term, divided by
-// rho_i, plus gravity and the walls' pressure: the acceleration of each particle.
+// sph::forces — the acceleration of each particle: symmetric pressure, Müller's
+// viscosity with a positive Laplacian, the walls' pressure, gravity.
+// Pressure uses -sum m (p_i/rho_i^2 + p_j/rho_j^2) grad K rather than Müller's
+// -sum m (p_i + p_j)/(2 rho_j) grad K / rho_i: both are pairwise symmetric, but
+// Müller's halves the bulk gradient (p_i sum V grad K -> 0) and, with walls,
+// is not the derivative of any energy, so resting fluid near walls boiled.
+// This form is, so together with the wall term below no energy is created.
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -35,13 +40,14 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
                     let r = sqrt(r2);
                     let sj = sorted_state[j];
                     let grad = kernel_dw_pressure(r, h) / r * d;
-                    f_pressure -= (p_i + sj.y) / (2.0 * sj.x) * grad;
+                    f_pressure -= (p_i / (rho_i * rho_i) + sj.y / (sj.x * sj.x)) * grad;
                     f_viscous += (sorted_vel[j].xyz - v) / sj.x * kernel_lap(r, h);
                 }
             }
         }
     }
-    let f = params.mass * (f_pressure + params.viscosity * f_viscous);
-    let walls = -p_i * wall_density_gradient(p);
-    sorted_accel[i] = vec4<f32>((f + walls) / rho_i + params.gravity, 0.0);
+    // wall term from the same energy: rho_i gains rest_density * phi(x_i)
+    let walls = -p_i * params.rest_density / (rho_i * rho_i) * wall_density_gradient(p);
+    let a = params.mass * (f_pressure + params.viscosity * f_viscous / rho_i) + walls;
+    sorted_accel[i] = vec4<f32>(a + params.gravity, 0.0);
 }

@@ -293,12 +293,12 @@ pub fn forces(
                 let r = r2.sqrt();
                 let [rho_j, p_j] = state[j];
                 let grad = kernel::dw_pressure(r, h) / r * d;
-                f_pressure -= (p_i + p_j) / (2.0 * rho_j) * grad;
+                f_pressure -= (p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j)) * grad;
                 f_viscous += (vel[j].truncate() - v) / rho_j * kernel::lap(r, h);
             });
-            let f = sp.mass * (f_pressure + sp.viscosity * f_viscous);
-            let walls = -p_i * wall_density_gradient(sp, colliders, p);
-            (f + walls) / rho_i + v3(sp.gravity)
+            let walls =
+                -p_i * sp.rest_density / (rho_i * rho_i) * wall_density_gradient(sp, colliders, p);
+            sp.mass * (f_pressure + sp.viscosity * f_viscous / rho_i) + walls + v3(sp.gravity)
         })
         .collect()
 }

@@ -61,7 +61,7 @@ impl Default for FluidParams {
     fn default() -> Self {
         Self {
             particle_spacing: 0.04,
-            smoothing_ratio: 1.2,
+            smoothing_ratio: 1.0,
             rest_density: 1000.0,
             stiffness: 400.0,
             viscosity: 0.5,

@@ -1,0 +1,328 @@
+//! The GPU fluid against its CPU twin, brute force and physics.
+
+mod common;
+
+use common::{Rng, gpu};
+use glam::Vec3;
+use onde_sph::cpu::{self, CpuFluid};
+use onde_sph::setup::{dam_break, fill_box};
+use onde_sph::{Aabb, Fluid, FluidParams, Particle, ParticleState};
+
+fn jitter(particles: &mut [Particle], rng: &mut Rng, pos: f32, vel: f32) {
+    for p in particles {
+        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
+        p.position += r * pos;
+        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
+        p.velocity += r * vel;
+    }
+}
+
+fn new_fluid(params: FluidParams, particles: &[Particle]) -> Fluid {
+    let g = gpu();
+    Fluid::new(&g.device, &g.queue, params, particles).unwrap()
+}
+
+/// `steps` frames of one full-length sub-step each.
+fn run(fluid: &mut Fluid, steps: u32) {
+    let g = gpu();
+    let dt = fluid.derived().max_dt;
+    for chunk in 0..steps.div_ceil(32) {
+        let mut enc = g.device.create_command_encoder(&Default::default());
+        for _ in 0..32.min(steps - chunk * 32) {
+            fluid.step(&mut enc, dt);
+        }
+        g.queue.submit([enc.finish()]);
+    }
+}
+
+fn kinetic_energy(mass: f32, ps: &[ParticleState]) -> f64 {
+    ps.iter().map(|p| 0.5 * mass as f64 * p.velocity.length_squared() as f64).sum()
+}
+
+fn mean_density(ps: &[ParticleState]) -> f64 {
+    ps.iter().map(|p| p.density as f64).sum::<f64>() / ps.len() as f64
+}
+
+fn centre_of_mass(ps: &[ParticleState]) -> Vec3 {
+    ps.iter().map(|p| p.position).sum::<Vec3>() / ps.len() as f32
+}
+
+fn assert_sane(params: &FluidParams, ps: &[ParticleState]) {
+    for (i, p) in ps.iter().enumerate() {
+        assert!(p.position.is_finite() && p.velocity.is_finite(), "particle {i} is NaN: {p:?}");
+        assert!(params.container.contains(p.position), "particle {i} escaped: {p:?}");
+    }
+}
+
+fn small_dam(n: usize, seed: u64) -> (FluidParams, Vec<Particle>) {
+    let (params, mut particles) = dam_break(n);
+    jitter(&mut particles, &mut Rng(seed), 0.2 * params.particle_spacing, 0.5);
+    (params, particles)
+}
+
+#[test]
+fn one_step_matches_cpu_twin_stage_by_stage() {
+    let (params, particles) = small_dam(3000, 7);
+    let mut gpu_fluid = new_fluid(params, &particles);
+    let mut cpu_fluid = CpuFluid::new(params, &particles).unwrap();
+    run(&mut gpu_fluid, 1);
+    cpu_fluid.step(cpu_fluid.derived().max_dt);
+    let g = gpu_fluid.read_debug().unwrap();
+    let c = &cpu_fluid.stages;
+    // hash, sort and ranges are exact
+    assert_eq!(g.keys, c.keys, "sorted keys");
+    assert_eq!(g.order, c.order, "sorted order");
+    assert_eq!(g.cell_start, c.cell_start, "cell starts");
+    assert_eq!(g.cell_end, c.cell_end, "cell ends");
+    // density: relative 1e-5; acceleration: 1e-4 of the largest
+    for (i, (gs, cs)) in g.sorted_state.iter().zip(&c.sorted_state).enumerate() {
+        assert!((gs[0] - cs[0]).abs() <= 1e-5 * cs[0], "density {i}: {} vs {}", gs[0], cs[0]);
+        assert!((gs[1] - cs[1]).abs() <= 1e-5 * cs[0] * params.stiffness, "pressure {i}");
+    }
+    let scale = c.sorted_accel.iter().map(|a| a.length()).fold(0.0, f32::max);
+    for (i, (ga, ca)) in g.sorted_accel.iter().zip(&c.sorted_accel).enumerate() {
+        let ga = Vec3::new(ga[0], ga[1], ga[2]);
+        assert!((ga - *ca).length() <= 1e-4 * scale, "accel {i}: {ga} vs {ca}");
+    }
+    let gp = gpu_fluid.read_particles().unwrap();
+    for (i, (a, b)) in gp.iter().zip(cpu_fluid.particles()).enumerate() {
+        assert!((a.position - b.position).length() < 1e-6, "position {i}");
+        assert!((a.velocity - b.velocity).length() < 1e-4, "velocity {i}");
+    }
+}
+
+#[test]
+fn hundred_steps_keep_cpu_and_gpu_aggregates_together() {
+    let (params, particles) = small_dam(3000, 11);
+    let mut gpu_fluid = new_fluid(params, &particles);
+    let mut cpu_fluid = CpuFluid::new(params, &particles).unwrap();
+    run(&mut gpu_fluid, 100);
+    for _ in 0..100 {
+        cpu_fluid.step(cpu_fluid.derived().max_dt);
+    }
+    let g = gpu_fluid.read_particles().unwrap();
+    let c = cpu_fluid.particles();
+    let m = gpu_fluid.derived().mass;
+    let (rg, rc) = (mean_density(&g), mean_density(&c));
+    assert!((rg - rc).abs() < 1e-3 * rc, "mean density {rg} vs {rc}");
+    let (kg, kc) = (kinetic_energy(m, &g), kinetic_energy(m, &c));
+    assert!((kg - kc).abs() < 0.02 * kc, "kinetic energy {kg} vs {kc}");
+    let (cg, cc) = (centre_of_mass(&g), centre_of_mass(&c));
+    assert!((cg - cc).length() < 1e-3, "centre of mass {cg} vs {cc}");
+}
+
+#[test]
+fn gpu_density_equals_brute_force_sum() {
+    let (params, mut particles) = small_dam(1500, 3);
+    jitter(&mut particles, &mut Rng(5), params.particle_spacing, 0.0);
+    for p in &mut particles {
+        p.position = p.position.clamp(params.container.min, params.container.max);
+    }
+    let mut fluid = new_fluid(params, &particles);
+    run(&mut fluid, 1);
+    let dbg = fluid.read_debug().unwrap();
+    let d = *fluid.derived();
+    let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, None);
+    for (slot, &id) in dbg.order.iter().enumerate().step_by(7) {
+        let p = particles[id as usize].position;
+        let sum: f32 = particles
+            .iter()
+            .map(|q| onde_sph::kernel::w((p - q.position).length(), d.h))
+            .sum();
+        let expected = d.mass * sum + params.rest_density * cpu::wall_density_fraction(&sp, &[], p);
+        let got = dbg.sorted_state[slot][0];
+        assert!((got - expected).abs() < 1e-4 * expected, "particle {id}: {got} vs {expected}");
+    }
+}
+
+#[test]
+fn neighbour_sets_equal_brute_force() {
+    let (params, mut particles) = small_dam(2000, 9);
+    jitter(&mut particles, &mut Rng(13), 3.0 * params.particle_spacing, 0.0);
+    for p in &mut particles {
+        p.position = p.position.clamp(params.container.min, params.container.max);
+    }
+    let d = params.derive().unwrap();
+    let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, None);
+    let pos: Vec<glam::Vec4> = particles.iter().map(|p| p.position.extend(0.0)).collect();
+    let (keys, order) = cpu::sort_pairs(&cpu::hash(&sp, &pos));
+    let (start, end) = cpu::ranges(&keys, d.num_cells());
+    let sorted: Vec<glam::Vec4> = order.iter().map(|&i| pos[i as usize]).collect();
+    let grid = cpu::Grid { sp: &sp, start: &start, end: &end, pos: &sorted };
+    // and the GPU builds exactly these ranges
+    let mut fluid = new_fluid(params, &particles);
+    run(&mut fluid, 1);
+    let dbg = fluid.read_debug().unwrap();
+    assert_eq!((dbg.cell_start, dbg.cell_end), (start.clone(), end.clone()));
+    for i in (0..sorted.len()).step_by(5) {
+        let p = sorted[i].truncate();
+        let mut found = Vec::new();
+        grid.for_neighbours(p, |j| {
+            if (p - sorted[j].truncate()).length() < 2.0 * d.h {
+                found.push(order[j]);
+            }
+        });
+        found.sort();
+        let mut brute: Vec<u32> = (0..pos.len() as u32)
+            .filter(|&j| (p - pos[j as usize].truncate()).length() < 2.0 * d.h)
+            .collect();
+        brute.sort();
+        assert_eq!(found, brute, "neighbours of sorted slot {i}");
+    }
+}
+
+#[test]
+fn count_and_mass_are_conserved() {
+    let (params, particles) = small_dam(2000, 17);
+    let mut fluid = new_fluid(params, &particles);
+    let mass = fluid.derived().mass;
+    run(&mut fluid, 200);
+    let ps = fluid.read_particles().unwrap();
+    assert_eq!(ps.len(), particles.len());
+    assert_sane(&params, &ps);
+    assert_eq!(fluid.derived().mass, mass);
+}
+
+fn free_blob(seed: u64, vel: f32, stiffness: f32) -> (FluidParams, Vec<Particle>) {
+    let params = FluidParams {
+        gravity: Vec3::ZERO,
+        stiffness,
+        container: Aabb::new(Vec3::splat(-2.0), Vec3::splat(2.0)),
+        ..FluidParams::default()
+    };
+    let half = 0.2;
+    let mut particles = fill_box(Aabb::new(Vec3::splat(-half), Vec3::splat(half)), params.particle_spacing);
+    jitter(&mut particles, &mut Rng(seed), 0.3 * params.particle_spacing, vel);
+    (params, particles)
+}
+
+#[test]
+fn momentum_is_conserved_without_gravity_or_walls() {
+    let (params, particles) = free_blob(21, 1.0, 400.0);
+    let mut fluid = new_fluid(params, &particles);
+    let m = fluid.derived().mass;
+    let p0: Vec3 = particles.iter().map(|p| p.velocity * m).sum();
+    let scale: f32 = particles.iter().map(|p| p.velocity.length() * m).sum();
+    run(&mut fluid, 100);
+    let ps = fluid.read_particles().unwrap();
+    let p1: Vec3 = ps.iter().map(|p| p.velocity * m).sum();
+    assert!((p1 - p0).length() < 1e-4 * scale, "momentum {p0} -> {p1} (scale {scale})");
+    // the blob really moved: pressure and viscosity did act
+    let moved = ps.iter().zip(&particles).filter(|(a, b)| (a.velocity - b.velocity).length() > 1e-3).count();
+    assert!(moved > ps.len() / 2);
+}
+
+#[test]
+fn viscosity_only_removes_kinetic_energy() {
+    // almost no pressure: what changes the energy is viscosity
+    let (params, particles) = free_blob(23, 1.0, 1e-3);
+    let params = FluidParams { viscosity: 2.0, ..params };
+    let mut fluid = new_fluid(params, &particles);
+    let m = fluid.derived().mass;
+    let mut last = kinetic_energy(m, &fluid.read_particles().unwrap());
+    let first = last;
+    for _ in 0..20 {
+        run(&mut fluid, 5);
+        let e = kinetic_energy(m, &fluid.read_particles().unwrap());
+        assert!(e <= last * (1.0 + 1e-6), "kinetic energy rose: {last} -> {e}");
+        last = e;
+    }
+    assert!(last < 0.9 * first, "viscosity removed too little: {first} -> {last}");
+}
+
+#[test]
+fn resting_column_settles_without_clumping() {
+    let s = 0.02;
+    let params = FluidParams {
+        particle_spacing: s,
+        container: Aabb::new(Vec3::ZERO, Vec3::new(0.2, 0.6, 0.2)),
+        viscosity: 1.0,
+        ..FluidParams::default()
+    };
+    let block = Aabb::new(Vec3::ZERO, Vec3::new(0.2, 0.4, 0.2));
+    let particles = fill_box(block, s);
+    let mut fluid = new_fluid(params, &particles);
+    let d = *fluid.derived();
+    let steps = (1.5 / d.max_dt).ceil() as u32;
+    run(&mut fluid, steps);
+    let ps = fluid.read_particles().unwrap();
+    assert_sane(&params, &ps);
+
+    // settled: tiny speeds
+    let vmax = ps.iter().map(|p| p.velocity.length()).fold(0.0, f32::max);
+    assert!(vmax < 0.15, "still moving at {vmax} m/s (free fall over H gives 2.8)");
+    // no clumping: every particle's nearest neighbour stays near a spacing
+    // away (the tensile instability pulls pairs to a small fraction of it)
+    let nearest: Vec<f32> = ps
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            ps.iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .map(|(_, b)| (a.position - b.position).length())
+                .fold(f32::MAX, f32::min)
+        })
+        .collect();
+    let closest = nearest.iter().copied().fold(f32::MAX, f32::min);
+    let close = nearest.iter().filter(|&&r| r < 0.7 * s).count();
+    eprintln!("column: closest pair {closest:.4} m, {close} of {} nearer than 0.7 s", ps.len());
+    assert!(closest > 0.4 * s, "particles clumped to {closest} m");
+    assert!(close * 20 < ps.len(), "{close} particles have a neighbour nearer than 0.7 s");
+    // density error of the bulk (one kernel away from the free surface)
+    let top = ps.iter().map(|p| p.position.y).fold(0.0, f32::max);
+    let bulk: Vec<&ParticleState> = ps.iter().filter(|p| p.position.y < top - 2.0 * d.h).collect();
+    let err = bulk.iter().map(|p| (p.density - 1000.0).abs() as f64).sum::<f64>() / bulk.len() as f64 / 1000.0;
+    eprintln!("column: mean |ρ-ρ0|/ρ0 = {err:.4}, closest {closest:.4} m, vmax {vmax:.4}");
+    assert!(err < 0.02, "mean density error {err}");
+    // hydrostatics: the pressure of the bulk (one kernel support away from
+    // every wall), extrapolated to the floor, is ρ0 g H, with H the height
+    // of the same mass at rest density: weight / (ρ0 g area)
+    let area = 0.2 * 0.2;
+    let height = ps.len() as f32 * d.mass / (1000.0 * area);
+    let reach = 2.0 * d.h;
+    // averaged over two periods of the column's acoustic mode (4H/c), whose
+    // residual ringing would otherwise tilt a single snapshot
+    let period = 4.0 * height / d.sound_speed;
+    let snapshots = 100;
+    let every = ((2.0 * period / d.max_dt) as u32 / snapshots).max(1);
+    let mut mean_p = vec![0.0f32; ps.len()];
+    for _ in 0..snapshots {
+        run(&mut fluid, every);
+        for (m, p) in mean_p.iter_mut().zip(fluid.read_particles().unwrap()) {
+            *m += p.pressure / snapshots as f32;
+        }
+    }
+    let lower: Vec<(f32, f32)> = ps
+        .iter()
+        .zip(&mean_p)
+        .map(|(p, &mp)| ParticleState { pressure: mp, ..*p })
+        .filter(|p| {
+            let q = p.position;
+            q.y > reach && q.y < 0.6 * height && q.x.min(q.z) > reach && q.x.max(q.z) < 0.2 - reach
+        })
+        .map(|p| (p.position.y, p.pressure))
+        .collect();
+    let n = lower.len() as f32;
+    let (my, mp) = lower.iter().fold((0.0, 0.0), |(a, b), (y, p)| (a + y / n, b + p / n));
+    let slope = lower.iter().map(|(y, p)| (y - my) * (p - mp)).sum::<f32>()
+        / lower.iter().map(|(y, _)| (y - my) * (y - my)).sum::<f32>();
+    let bottom = mp - slope * my;
+    let expected = 1000.0 * 9.81 * height;
+    eprintln!("column: bottom pressure {bottom:.1} Pa vs ρ0 g H = {expected:.1} Pa, slope {slope:.1}");
+    assert!((bottom - expected).abs() < 0.05 * expected, "bottom pressure {bottom} vs {expected}");
+}
+
+#[test]
+fn dam_break_runs_2000_steps() {
+    let (params, particles) = dam_break(4000);
+    let mut fluid = new_fluid(params, &particles);
+    for _ in 0..4 {
+        run(&mut fluid, 500);
+        assert_sane(&params, &fluid.read_particles().unwrap());
+    }
+    let ps = fluid.read_particles().unwrap();
+    // the front has run along the floor
+    let front = ps.iter().map(|p| p.position.x).fold(0.0, f32::max);
+    assert!(front > 1.2, "front only at {front} m after {} s", fluid.time());
+}
