@@ -40,10 +40,15 @@ fn gradient_matches_finite_differences() {
         if (r - H as f64).abs() < 2.0 * e {
             continue;
         }
-        let fd = (kernel::w((r + e) as f32, H) as f64 - kernel::w((r - e) as f32, H) as f64) / (2.0 * e);
+        let fd =
+            (kernel::w((r + e) as f32, H) as f64 - kernel::w((r - e) as f32, H) as f64) / (2.0 * e);
         let exact = kernel::dw(r as f32, H) as f64;
         let scale = 1.0 / (PI * (H as f64).powi(4));
-        assert!((fd - exact).abs() < 2e-3 * scale, "r/h = {}: fd {fd} vs {exact}", r / H as f64);
+        assert!(
+            (fd - exact).abs() < 2e-3 * scale,
+            "r/h = {}: fd {fd} vs {exact}",
+            r / H as f64
+        );
     }
 }
 
@@ -53,7 +58,11 @@ fn pressure_gradient_never_vanishes_inside_support() {
     assert!(kernel::dw(0.01 * H, H).abs() < 0.05 * kernel::dw(0.66 * H, H).abs());
     for i in 0..199 {
         let r = i as f32 / 100.0 * H;
-        assert!(kernel::dw_pressure(r, H) < 0.0, "zero slope at r/h = {}", r / H);
+        assert!(
+            kernel::dw_pressure(r, H) < 0.0,
+            "zero slope at r/h = {}",
+            r / H
+        );
         let true_slope = kernel::dw(r, H);
         if r >= 2.0 / 3.0 * H {
             assert!((kernel::dw_pressure(r, H) - true_slope).abs() <= 1e-3 * true_slope.abs());
@@ -93,10 +102,16 @@ fn wall_volume_fraction_matches_half_space_integral() {
         let dz = (2.0 * H as f64 - d) / 400.0;
         let phi: f64 = (0..400).map(|i| slab(d + (i as f64 + 0.5) * dz) * dz).sum();
         let analytic = kernel::wall_phi(delta as f32) as f64;
-        assert!((phi - analytic).abs() < 1e-3, "δ = {delta}: {phi} vs {analytic}");
+        assert!(
+            (phi - analytic).abs() < 1e-3,
+            "δ = {delta}: {phi} vs {analytic}"
+        );
         let g_numeric = slab(d) * H as f64 / 2.0;
         let g = kernel::wall_g(delta as f32) as f64;
-        assert!((g - g_numeric).abs() < 1e-3, "δ = {delta}: G {g} vs {g_numeric}");
+        assert!(
+            (g - g_numeric).abs() < 1e-3,
+            "δ = {delta}: G {g} vs {g_numeric}"
+        );
     }
     assert!((kernel::wall_phi(0.0) - 0.5).abs() < 1e-6);
     assert_eq!(kernel::wall_phi(2.0), 0.0);
@@ -110,5 +125,9 @@ fn mass_calibration_gives_rest_density_inside_a_lattice() {
     assert!((rho - params.rest_density).abs() < 1e-3 * params.rest_density);
     // and the mass is within a few percent of ρ0 s³
     let naive = params.rest_density * params.particle_spacing.powi(3);
-    assert!((d.mass / naive - 1.0).abs() < 0.05, "mass {} vs ρ0 s³ {naive}", d.mass);
+    assert!(
+        (d.mass / naive - 1.0).abs() < 0.05,
+        "mass {} vs ρ0 s³ {naive}",
+        d.mass
+    );
 }

@@ -36,9 +36,17 @@ fn every_wgsl_file_validates() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
     let mut files = Vec::new();
     wgsl_files(&root, &mut files);
-    assert!(files.len() >= shaders::ALL.len() + 2, "found only {} shaders", files.len());
+    assert!(
+        files.len() >= shaders::ALL.len() + 2,
+        "found only {} shaders",
+        files.len()
+    );
     for path in files {
-        let rel = path.strip_prefix(&root).unwrap().to_string_lossy().replace('\\', "/");
+        let rel = path
+            .strip_prefix(&root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
         let text = std::fs::read_to_string(&path).unwrap();
         match shaders::ALL.iter().find(|k| k.file == rel) {
             Some(k) => {
@@ -96,9 +104,27 @@ fn sim_params_layout_matches_wgsl() {
         )*};
     }
     same!(
-        box_min, cell_size, box_max, h, gravity, dt, grid_dims, num_particles, mass, rest_density,
-        stiffness, viscosity, restitution, friction, max_speed, num_colliders, pointer_origin,
-        pointer_radius, pointer_dir, pointer_strength, substep_alpha
+        box_min,
+        cell_size,
+        box_max,
+        h,
+        gravity,
+        dt,
+        grid_dims,
+        num_particles,
+        mass,
+        rest_density,
+        stiffness,
+        viscosity,
+        restitution,
+        friction,
+        max_speed,
+        num_colliders,
+        pointer_origin,
+        pointer_radius,
+        pointer_dir,
+        pointer_strength,
+        substep_alpha
     );
 }
 
@@ -120,5 +146,8 @@ fn sort_params_layout_matches_wgsl() {
     assert_eq!(size as usize, size_of::<SortParams>());
     assert_eq!(offset(&f, "n"), std::mem::offset_of!(SortParams, n));
     assert_eq!(offset(&f, "shift"), std::mem::offset_of!(SortParams, shift));
-    assert_eq!(offset(&f, "num_tiles"), std::mem::offset_of!(SortParams, num_tiles));
+    assert_eq!(
+        offset(&f, "num_tiles"),
+        std::mem::offset_of!(SortParams, num_tiles)
+    );
 }

@@ -11,19 +11,24 @@ fn gpu_sort(keys: &[u32], bits: u32) -> (Vec<u32>, Vec<u32>) {
     let g = gpu();
     let n = keys.len() as u32;
     let vals: Vec<u32> = (0..n).collect();
-    let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
+    let usage =
+        wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
     // at least one element: zero-sized bindings are not allowed
     let pad = |v: &[u32]| if v.is_empty() { vec![0u32] } else { v.to_vec() };
-    let kb = g.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("test keys"),
-        contents: bytemuck::cast_slice(&pad(keys)),
-        usage,
-    });
-    let vb = g.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("test vals"),
-        contents: bytemuck::cast_slice(&pad(&vals)),
-        usage,
-    });
+    let kb = g
+        .device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("test keys"),
+            contents: bytemuck::cast_slice(&pad(keys)),
+            usage,
+        });
+    let vb = g
+        .device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("test vals"),
+            contents: bytemuck::cast_slice(&pad(&vals)),
+            usage,
+        });
     let mut sorter = RadixSort::new(&g.device, n);
     sorter.prepare(&g.queue, n, bits);
     let binding = sorter.bind(&g.device, &kb, &vb);
@@ -45,14 +50,21 @@ fn reference(keys: &[u32]) -> (Vec<u32>, Vec<u32>) {
 
 fn check(n: usize, bits: u32, distinct: u32, seed: u64) {
     let mut rng = Rng(seed);
-    let mask = if bits == 32 { u32::MAX } else { (1 << bits) - 1 };
+    let mask = if bits == 32 {
+        u32::MAX
+    } else {
+        (1 << bits) - 1
+    };
     let keys: Vec<u32> = (0..n)
         .map(|_| (rng.next_u32() % distinct.max(1)).wrapping_mul(2654435761) & mask)
         .collect();
     let (k, v) = gpu_sort(&keys, bits);
     let (rk, rv) = reference(&keys);
     assert_eq!(k, rk, "keys differ for n = {n}, bits = {bits}");
-    assert_eq!(v, rv, "values (stability) differ for n = {n}, bits = {bits}");
+    assert_eq!(
+        v, rv,
+        "values (stability) differ for n = {n}, bits = {bits}"
+    );
 }
 
 const SIZES: [usize; 8] = [0, 1, 255, 256, 257, 4097, 100_003, 1_048_576];

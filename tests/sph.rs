@@ -36,7 +36,9 @@ fn run(fluid: &mut Fluid, steps: u32) {
 }
 
 fn kinetic_energy(mass: f32, ps: &[ParticleState]) -> f64 {
-    ps.iter().map(|p| 0.5 * mass as f64 * p.velocity.length_squared() as f64).sum()
+    ps.iter()
+        .map(|p| 0.5 * mass as f64 * p.velocity.length_squared() as f64)
+        .sum()
 }
 
 fn mean_density(ps: &[ParticleState]) -> f64 {
@@ -49,14 +51,25 @@ fn centre_of_mass(ps: &[ParticleState]) -> Vec3 {
 
 fn assert_sane(params: &FluidParams, ps: &[ParticleState]) {
     for (i, p) in ps.iter().enumerate() {
-        assert!(p.position.is_finite() && p.velocity.is_finite(), "particle {i} is NaN: {p:?}");
-        assert!(params.container.contains(p.position), "particle {i} escaped: {p:?}");
+        assert!(
+            p.position.is_finite() && p.velocity.is_finite(),
+            "particle {i} is NaN: {p:?}"
+        );
+        assert!(
+            params.container.contains(p.position),
+            "particle {i} escaped: {p:?}"
+        );
     }
 }
 
 fn small_dam(n: usize, seed: u64) -> (FluidParams, Vec<Particle>) {
     let (params, mut particles) = dam_break(n);
-    jitter(&mut particles, &mut Rng(seed), 0.2 * params.particle_spacing, 0.5);
+    jitter(
+        &mut particles,
+        &mut Rng(seed),
+        0.2 * params.particle_spacing,
+        0.5,
+    );
     (params, particles)
 }
 
@@ -76,13 +89,28 @@ fn one_step_matches_cpu_twin_stage_by_stage() {
     assert_eq!(g.cell_end, c.cell_end, "cell ends");
     // density: relative 1e-5; acceleration: 1e-4 of the largest
     for (i, (gs, cs)) in g.sorted_state.iter().zip(&c.sorted_state).enumerate() {
-        assert!((gs[0] - cs[0]).abs() <= 1e-5 * cs[0], "density {i}: {} vs {}", gs[0], cs[0]);
-        assert!((gs[1] - cs[1]).abs() <= 1e-5 * cs[0] * params.stiffness, "pressure {i}");
+        assert!(
+            (gs[0] - cs[0]).abs() <= 1e-5 * cs[0],
+            "density {i}: {} vs {}",
+            gs[0],
+            cs[0]
+        );
+        assert!(
+            (gs[1] - cs[1]).abs() <= 1e-5 * cs[0] * params.stiffness,
+            "pressure {i}"
+        );
     }
-    let scale = c.sorted_accel.iter().map(|a| a.length()).fold(0.0, f32::max);
+    let scale = c
+        .sorted_accel
+        .iter()
+        .map(|a| a.length())
+        .fold(0.0, f32::max);
     for (i, (ga, ca)) in g.sorted_accel.iter().zip(&c.sorted_accel).enumerate() {
         let ga = Vec3::new(ga[0], ga[1], ga[2]);
-        assert!((ga - *ca).length() <= 1e-4 * scale, "accel {i}: {ga} vs {ca}");
+        assert!(
+            (ga - *ca).length() <= 1e-4 * scale,
+            "accel {i}: {ga} vs {ca}"
+        );
     }
     let gp = gpu_fluid.read_particles().unwrap();
     for (i, (a, b)) in gp.iter().zip(cpu_fluid.particles()).enumerate() {
@@ -131,14 +159,22 @@ fn gpu_density_equals_brute_force_sum() {
             .sum();
         let expected = d.mass * sum + params.rest_density * cpu::wall_density_fraction(&sp, &[], p);
         let got = dbg.sorted_state[slot][0];
-        assert!((got - expected).abs() < 1e-4 * expected, "particle {id}: {got} vs {expected}");
+        assert!(
+            (got - expected).abs() < 1e-4 * expected,
+            "particle {id}: {got} vs {expected}"
+        );
     }
 }
 
 #[test]
 fn neighbour_sets_equal_brute_force() {
     let (params, mut particles) = small_dam(2000, 9);
-    jitter(&mut particles, &mut Rng(13), 3.0 * params.particle_spacing, 0.0);
+    jitter(
+        &mut particles,
+        &mut Rng(13),
+        3.0 * params.particle_spacing,
+        0.0,
+    );
     for p in &mut particles {
         p.position = p.position.clamp(params.container.min, params.container.max);
     }
@@ -148,7 +184,12 @@ fn neighbour_sets_equal_brute_force() {
     let (keys, order) = cpu::sort_pairs(&cpu::hash(&sp, &pos));
     let (start, end) = cpu::ranges(&keys, d.num_cells());
     let sorted: Vec<glam::Vec4> = order.iter().map(|&i| pos[i as usize]).collect();
-    let grid = cpu::Grid { sp: &sp, start: &start, end: &end, pos: &sorted };
+    let grid = cpu::Grid {
+        sp: &sp,
+        start: &start,
+        end: &end,
+        pos: &sorted,
+    };
     // and the GPU builds exactly these ranges
     let mut fluid = new_fluid(params, &particles);
     run(&mut fluid, 1);
@@ -191,8 +232,16 @@ fn free_blob(seed: u64, vel: f32, stiffness: f32) -> (FluidParams, Vec<Particle>
         ..FluidParams::default()
     };
     let half = 0.2;
-    let mut particles = fill_box(Aabb::new(Vec3::splat(-half), Vec3::splat(half)), params.particle_spacing);
-    jitter(&mut particles, &mut Rng(seed), 0.3 * params.particle_spacing, vel);
+    let mut particles = fill_box(
+        Aabb::new(Vec3::splat(-half), Vec3::splat(half)),
+        params.particle_spacing,
+    );
+    jitter(
+        &mut particles,
+        &mut Rng(seed),
+        0.3 * params.particle_spacing,
+        vel,
+    );
     (params, particles)
 }
 
@@ -206,9 +255,16 @@ fn momentum_is_conserved_without_gravity_or_walls() {
     run(&mut fluid, 100);
     let ps = fluid.read_particles().unwrap();
     let p1: Vec3 = ps.iter().map(|p| p.velocity * m).sum();
-    assert!((p1 - p0).length() < 1e-4 * scale, "momentum {p0} -> {p1} (scale {scale})");
+    assert!(
+        (p1 - p0).length() < 1e-4 * scale,
+        "momentum {p0} -> {p1} (scale {scale})"
+    );
     // the blob really moved: pressure and viscosity did act
-    let moved = ps.iter().zip(&particles).filter(|(a, b)| (a.velocity - b.velocity).length() > 1e-3).count();
+    let moved = ps
+        .iter()
+        .zip(&particles)
+        .filter(|(a, b)| (a.velocity - b.velocity).length() > 1e-3)
+        .count();
     assert!(moved > ps.len() / 2);
 }
 
@@ -216,7 +272,10 @@ fn momentum_is_conserved_without_gravity_or_walls() {
 fn viscosity_only_removes_kinetic_energy() {
     // almost no pressure: what changes the energy is viscosity
     let (params, particles) = free_blob(23, 1.0, 1e-3);
-    let params = FluidParams { viscosity: 2.0, ..params };
+    let params = FluidParams {
+        viscosity: 2.0,
+        ..params
+    };
     let mut fluid = new_fluid(params, &particles);
     let m = fluid.derived().mass;
     let mut last = kinetic_energy(m, &fluid.read_particles().unwrap());
@@ -224,10 +283,16 @@ fn viscosity_only_removes_kinetic_energy() {
     for _ in 0..20 {
         run(&mut fluid, 5);
         let e = kinetic_energy(m, &fluid.read_particles().unwrap());
-        assert!(e <= last * (1.0 + 1e-6), "kinetic energy rose: {last} -> {e}");
+        assert!(
+            e <= last * (1.0 + 1e-6),
+            "kinetic energy rose: {last} -> {e}"
+        );
         last = e;
     }
-    assert!(last < 0.9 * first, "viscosity removed too little: {first} -> {last}");
+    assert!(
+        last < 0.9 * first,
+        "viscosity removed too little: {first} -> {last}"
+    );
 }
 
 #[test]
@@ -250,7 +315,10 @@ fn resting_column_settles_without_clumping() {
 
     // settled: tiny speeds
     let vmax = ps.iter().map(|p| p.velocity.length()).fold(0.0, f32::max);
-    assert!(vmax < 0.15, "still moving at {vmax} m/s (free fall over H gives 2.8)");
+    assert!(
+        vmax < 0.15,
+        "still moving at {vmax} m/s (free fall over H gives 2.8)"
+    );
     // no clumping: every particle's nearest neighbour stays near a spacing
     // away (the tensile instability pulls pairs to a small fraction of it)
     let nearest: Vec<f32> = ps
@@ -266,13 +334,27 @@ fn resting_column_settles_without_clumping() {
         .collect();
     let closest = nearest.iter().copied().fold(f32::MAX, f32::min);
     let close = nearest.iter().filter(|&&r| r < 0.7 * s).count();
-    eprintln!("column: closest pair {closest:.4} m, {close} of {} nearer than 0.7 s", ps.len());
+    eprintln!(
+        "column: closest pair {closest:.4} m, {close} of {} nearer than 0.7 s",
+        ps.len()
+    );
     assert!(closest > 0.4 * s, "particles clumped to {closest} m");
-    assert!(close * 20 < ps.len(), "{close} particles have a neighbour nearer than 0.7 s");
+    assert!(
+        close * 20 < ps.len(),
+        "{close} particles have a neighbour nearer than 0.7 s"
+    );
     // density error of the bulk (one kernel away from the free surface)
     let top = ps.iter().map(|p| p.position.y).fold(0.0, f32::max);
-    let bulk: Vec<&ParticleState> = ps.iter().filter(|p| p.position.y < top - 2.0 * d.h).collect();
-    let err = bulk.iter().map(|p| (p.density - 1000.0).abs() as f64).sum::<f64>() / bulk.len() as f64 / 1000.0;
+    let bulk: Vec<&ParticleState> = ps
+        .iter()
+        .filter(|p| p.position.y < top - 2.0 * d.h)
+        .collect();
+    let err = bulk
+        .iter()
+        .map(|p| (p.density - 1000.0).abs() as f64)
+        .sum::<f64>()
+        / bulk.len() as f64
+        / 1000.0;
     eprintln!("column: mean |ρ-ρ0|/ρ0 = {err:.4}, closest {closest:.4} m, vmax {vmax:.4}");
     assert!(err < 0.02, "mean density error {err}");
     // hydrostatics: the pressure of the bulk (one kernel support away from
@@ -304,13 +386,20 @@ fn resting_column_settles_without_clumping() {
         .map(|p| (p.position.y, p.pressure))
         .collect();
     let n = lower.len() as f32;
-    let (my, mp) = lower.iter().fold((0.0, 0.0), |(a, b), (y, p)| (a + y / n, b + p / n));
+    let (my, mp) = lower
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (y, p)| (a + y / n, b + p / n));
     let slope = lower.iter().map(|(y, p)| (y - my) * (p - mp)).sum::<f32>()
         / lower.iter().map(|(y, _)| (y - my) * (y - my)).sum::<f32>();
     let bottom = mp - slope * my;
     let expected = 1000.0 * 9.81 * height;
-    eprintln!("column: bottom pressure {bottom:.1} Pa vs ρ0 g H = {expected:.1} Pa, slope {slope:.1}");
-    assert!((bottom - expected).abs() < 0.05 * expected, "bottom pressure {bottom} vs {expected}");
+    eprintln!(
+        "column: bottom pressure {bottom:.1} Pa vs ρ0 g H = {expected:.1} Pa, slope {slope:.1}"
+    );
+    assert!(
+        (bottom - expected).abs() < 0.05 * expected,
+        "bottom pressure {bottom} vs {expected}"
+    );
 }
 
 #[test]
@@ -324,5 +413,9 @@ fn dam_break_runs_2000_steps() {
     let ps = fluid.read_particles().unwrap();
     // the front has run along the floor
     let front = ps.iter().map(|p| p.position.x).fold(0.0, f32::max);
-    assert!(front > 1.2, "front only at {front} m after {} s", fluid.time());
+    assert!(
+        front > 1.2,
+        "front only at {front} m after {} s",
+        fluid.time()
+    );
 }

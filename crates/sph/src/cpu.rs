@@ -175,7 +175,11 @@ fn v3(a: [f32; 3]) -> Vec3 {
 
 pub fn cell_of(sp: &SimParams, p: Vec3) -> IVec3 {
     let c = ((p - v3(sp.box_min)) / sp.cell_size).floor().as_ivec3();
-    let dims = IVec3::new(sp.grid_dims[0] as i32, sp.grid_dims[1] as i32, sp.grid_dims[2] as i32);
+    let dims = IVec3::new(
+        sp.grid_dims[0] as i32,
+        sp.grid_dims[1] as i32,
+        sp.grid_dims[2] as i32,
+    );
     c.clamp(IVec3::ZERO, dims - 1)
 }
 
@@ -398,7 +402,9 @@ pub fn collider_surface(sp: &SimParams, c: &GpuCollider, p: Vec3) -> (f32, Vec3)
 pub fn wall_density_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
     let lo = (p - v3(sp.box_min)) / sp.h;
     let hi = (v3(sp.box_max) - p) / sp.h;
-    let mut phi: f32 = (0..3).map(|k| kernel::wall_phi(lo[k]) + kernel::wall_phi(hi[k])).sum();
+    let mut phi: f32 = (0..3)
+        .map(|k| kernel::wall_phi(lo[k]) + kernel::wall_phi(hi[k]))
+        .sum();
     for c in colliders {
         phi += kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h);
     }

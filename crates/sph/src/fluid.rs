@@ -127,7 +127,10 @@ pub(crate) fn validate_colliders(colliders: &[Collider]) -> Result<(), FluidErro
             max: MAX_COLLIDERS,
         });
     }
-    colliders.iter().enumerate().try_for_each(|(i, c)| c.validate(i))
+    colliders
+        .iter()
+        .enumerate()
+        .try_for_each(|(i, c)| c.validate(i))
 }
 
 pub(crate) fn validate_pointer(pointer: &Option<Pointer>) -> Result<(), FluidError> {
@@ -152,7 +155,10 @@ pub(crate) fn validate_pointer(pointer: &Option<Pointer>) -> Result<(), FluidErr
 
 /// The most particles this device can hold.
 pub fn max_particles(limits: &wgpu::Limits) -> usize {
-    let per_buffer = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / 16;
+    let per_buffer = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+        / 16;
     (per_buffer as usize).min(sort::MAX_LEN as usize)
 }
 
@@ -263,16 +269,18 @@ impl Fluid {
             },
             count: None,
         }];
-        entries.extend((1..=STORAGE_BINDINGS).map(|binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: false },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        }));
+        entries.extend(
+            (1..=STORAGE_BINDINGS).map(|binding| wgpu::BindGroupLayoutEntry {
+                binding,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: false },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }),
+        );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("sph"),
             entries: &entries,
@@ -300,12 +308,15 @@ impl Fluid {
                 size: wgpu::BufferSize::new(size_of::<SimParams>() as u64),
             }),
         }];
-        group_entries.extend(resources.iter().enumerate().map(|(i, buf)| {
-            wgpu::BindGroupEntry {
-                binding: i as u32 + 1,
-                resource: buf.as_entire_binding(),
-            }
-        }));
+        group_entries.extend(
+            resources
+                .iter()
+                .enumerate()
+                .map(|(i, buf)| wgpu::BindGroupEntry {
+                    binding: i as u32 + 1,
+                    resource: buf.as_entire_binding(),
+                }),
+        );
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("sph"),
             layout: &layout,
@@ -379,8 +390,14 @@ impl Fluid {
         let derived = params.derive()?;
         let p = &self.params;
         let fixed = [
-            ("particle_spacing", p.particle_spacing == params.particle_spacing),
-            ("smoothing_ratio", p.smoothing_ratio == params.smoothing_ratio),
+            (
+                "particle_spacing",
+                p.particle_spacing == params.particle_spacing,
+            ),
+            (
+                "smoothing_ratio",
+                p.smoothing_ratio == params.smoothing_ratio,
+            ),
             ("rest_density", p.rest_density == params.rest_density),
             ("container", p.container == params.container),
         ];
@@ -580,11 +597,9 @@ pub fn read_buffer<T: bytemuck::Pod>(
     encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
     queue.submit([encoder.finish()]);
     let (tx, rx) = std::sync::mpsc::channel();
-    staging
-        .slice(..)
-        .map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
+    staging.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
     device
         .poll(wgpu::PollType::wait_indefinitely())
         .map_err(|e| FluidError::ReadBack(e.to_string()))?;

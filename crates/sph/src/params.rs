@@ -138,7 +138,13 @@ impl FluidParams {
         )?;
         check_range("viscosity", self.viscosity, 0.0, 1e4, "0 ..= 10000 Pa·s")?;
         for g in self.gravity.to_array() {
-            check_range("gravity", g, -1e3, 1e3, "each component in -1000 ..= 1000 m/s²")?;
+            check_range(
+                "gravity",
+                g,
+                -1e3,
+                1e3,
+                "each component in -1000 ..= 1000 m/s²",
+            )?;
         }
         let c = self.container;
         for v in c.min.to_array().into_iter().chain(c.max.to_array()) {

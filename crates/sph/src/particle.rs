@@ -25,8 +25,12 @@ pub struct ParticleState {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ColliderShape {
     /// Oriented box, half sizes along its local axes (m).
-    Box { half_extents: Vec3 },
-    Sphere { radius: f32 },
+    Box {
+        half_extents: Vec3,
+    },
+    Sphere {
+        radius: f32,
+    },
 }
 
 /// A solid the fluid cannot enter. It may move between frames: sub-steps

@@ -117,33 +117,39 @@ impl RadixSort {
 
     /// Bind groups for sorting `keys`/`vals` (STORAGE | COPY_DST, at least
     /// `capacity` u32 each).
-    pub fn bind(&self, device: &wgpu::Device, keys: &wgpu::Buffer, vals: &wgpu::Buffer) -> SortBinding {
-        let group = |label, ki: &wgpu::Buffer, vi: &wgpu::Buffer, ko: &wgpu::Buffer, vo: &wgpu::Buffer| {
-            let entries: Vec<wgpu::BindGroupEntry> = [
-                wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &self.params,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(size_of::<SortParams>() as u64),
-                }),
-                ki.as_entire_binding(),
-                vi.as_entire_binding(),
-                ko.as_entire_binding(),
-                vo.as_entire_binding(),
-                self.counts.as_entire_binding(),
-            ]
-            .into_iter()
-            .enumerate()
-            .map(|(i, resource)| wgpu::BindGroupEntry {
-                binding: i as u32,
-                resource,
-            })
-            .collect();
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(label),
-                layout: &self.layout,
-                entries: &entries,
-            })
-        };
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        keys: &wgpu::Buffer,
+        vals: &wgpu::Buffer,
+    ) -> SortBinding {
+        let group =
+            |label, ki: &wgpu::Buffer, vi: &wgpu::Buffer, ko: &wgpu::Buffer, vo: &wgpu::Buffer| {
+                let entries: Vec<wgpu::BindGroupEntry> = [
+                    wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &self.params,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(size_of::<SortParams>() as u64),
+                    }),
+                    ki.as_entire_binding(),
+                    vi.as_entire_binding(),
+                    ko.as_entire_binding(),
+                    vo.as_entire_binding(),
+                    self.counts.as_entire_binding(),
+                ]
+                .into_iter()
+                .enumerate()
+                .map(|(i, resource)| wgpu::BindGroupEntry {
+                    binding: i as u32,
+                    resource,
+                })
+                .collect();
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(label),
+                    layout: &self.layout,
+                    entries: &entries,
+                })
+            };
         SortBinding {
             forward: group("sort::forward", keys, vals, &self.keys_alt, &self.vals_alt),
             backward: group("sort::backward", &self.keys_alt, &self.vals_alt, keys, vals),
@@ -191,7 +197,11 @@ impl RadixSort {
                 timestamp_writes: timestamps,
             });
             for p in 0..self.passes {
-                let group = if p % 2 == 0 { &binding.forward } else { &binding.backward };
+                let group = if p % 2 == 0 {
+                    &binding.forward
+                } else {
+                    &binding.backward
+                };
                 pass.set_bind_group(0, group, &[(p as u64 * SLOT) as u32]);
                 pass.set_pipeline(&self.count);
                 pass.dispatch_workgroups(tiles, 1, 1);
