@@ -7,6 +7,7 @@ use crate::gpu_types::{GpuCollider, SimParams};
 use crate::params::substeps;
 use crate::shaders::{self, compute_pipeline};
 use crate::sort::{self, RadixSort, SortBinding};
+use crate::timing::StageTimer;
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_COLLIDERS, MAX_SUBSTEPS, Particle,
     ParticleState, Pointer,
@@ -93,6 +94,7 @@ pub struct Fluid {
     pointer: Option<Pointer>,
     slot_cursor: u32,
     time: f64,
+    timer: Option<StageTimer>,
 }
 
 /// Checks the input particles: finite and inside the container.
@@ -354,6 +356,7 @@ impl Fluid {
             pointer: None,
             slot_cursor: 0,
             time: 0.0,
+            timer: StageTimer::new(device, queue),
         })
     }
 
@@ -489,8 +492,12 @@ impl Fluid {
         }
         self.queue
             .write_buffer(&self.buffers.params, first as u64 * SLOT, &bytes);
+        let timed = self.timer.as_ref().is_some_and(|t| t.can_time());
         for s in 0..count {
-            self.encode_substep(encoder, ((first + s) as u64 * SLOT) as u32);
+            self.encode_substep(encoder, ((first + s) as u64 * SLOT) as u32, timed && s == 0);
+        }
+        if timed && let Some(timer) = &mut self.timer {
+            timer.finish(encoder);
         }
         // colliders rest from now on unless moved again
         for c in &mut self.colliders {
@@ -512,17 +519,29 @@ impl Fluid {
         (x, groups.div_ceil(x))
     }
 
+    fn timestamps(
+        &self,
+        timed: bool,
+        stage: usize,
+    ) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        self.timer
+            .as_ref()
+            .filter(|_| timed)
+            .map(|t| t.writes(stage))
+    }
+
     fn pass(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        label: &str,
+        stage: usize,
         pipeline: &wgpu::ComputePipeline,
         offset: u32,
+        timed: bool,
     ) {
         let (x, y) = self.groups();
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some(label),
-            timestamp_writes: None,
+            label: Some(STAGES[stage]),
+            timestamp_writes: self.timestamps(timed, stage),
         });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.bind_group, &[offset]);
@@ -530,17 +549,31 @@ impl Fluid {
     }
 
     /// hash → sort → ranges → reorder → density → forces → integrate.
-    fn encode_substep(&self, encoder: &mut wgpu::CommandEncoder, offset: u32) {
+    fn encode_substep(&self, encoder: &mut wgpu::CommandEncoder, offset: u32, timed: bool) {
         let p = &self.pipelines;
-        self.pass(encoder, "sph::hash", &p.hash, offset);
-        self.sort.encode(encoder, &self.sort_binding, None);
+        self.pass(encoder, 0, &p.hash, offset, timed);
+        self.sort
+            .encode(encoder, &self.sort_binding, self.timestamps(timed, 1));
         encoder.clear_buffer(&self.buffers.cell_start, 0, None);
         encoder.clear_buffer(&self.buffers.cell_end, 0, None);
-        self.pass(encoder, "sph::ranges", &p.ranges, offset);
-        self.pass(encoder, "sph::reorder", &p.reorder, offset);
-        self.pass(encoder, "sph::density", &p.density, offset);
-        self.pass(encoder, "sph::forces", &p.forces, offset);
-        self.pass(encoder, "sph::integrate", &p.integrate, offset);
+        self.pass(encoder, 2, &p.ranges, offset, timed);
+        self.pass(encoder, 3, &p.reorder, offset, timed);
+        self.pass(encoder, 4, &p.density, offset, timed);
+        self.pass(encoder, 5, &p.forces, offset, timed);
+        self.pass(encoder, 6, &p.integrate, offset, timed);
+    }
+
+    /// Call after submitting a frame: starts reading its stage timings.
+    pub fn fetch_timings(&mut self) {
+        if let Some(t) = &mut self.timer {
+            t.fetch();
+        }
+    }
+
+    /// GPU milliseconds per stage ([`STAGES`] order) of one sub-step of a
+    /// recent frame; `None` where the adapter has no timestamp queries.
+    pub fn stage_timings(&self) -> Option<[f32; STAGES.len()]> {
+        self.timer.as_ref().and_then(|t| t.latest())
     }
 
     /// Blocking read-back of every particle, in input order.

@@ -8,6 +8,7 @@
 pub mod cpu;
 pub mod device;
 mod error;
+pub mod export;
 mod fluid;
 pub mod gpu_types;
 pub mod kernel;
@@ -16,6 +17,7 @@ mod particle;
 pub mod setup;
 pub mod shaders;
 pub mod sort;
+mod timing;
 
 pub use error::FluidError;
 pub use fluid::{DebugState, Fluid, STAGES, StepReport, max_particles, read_buffer};

@@ -1,0 +1,135 @@
+//! Particle export as binary little-endian PLY (ParaView, Blender and
+//! splashsurf read it): one vertex per particle, float properties
+//! `x y z vx vy vz density`, the simulated time in a header comment.
+//! Files are written to a temporary name and renamed, so a failed write
+//! never leaves half a file.
+
+use std::io::{self, BufRead, Write};
+use std::path::Path;
+
+use glam::Vec3;
+
+use crate::ParticleState;
+
+const PROPERTIES: [&str; 7] = ["x", "y", "z", "vx", "vy", "vz", "density"];
+
+/// Writes the PLY to any writer.
+pub fn write_ply(mut out: impl Write, particles: &[ParticleState], time: f64) -> io::Result<()> {
+    let mut header = format!(
+        "ply\nformat binary_little_endian 1.0\ncomment onde time {time:.9}\nelement vertex {}\n",
+        particles.len()
+    );
+    for p in PROPERTIES {
+        header.push_str(&format!("property float {p}\n"));
+    }
+    header.push_str("end_header\n");
+    out.write_all(header.as_bytes())?;
+    let mut body = Vec::with_capacity(particles.len() * 28);
+    for p in particles {
+        let values = [
+            p.position.x,
+            p.position.y,
+            p.position.z,
+            p.velocity.x,
+            p.velocity.y,
+            p.velocity.z,
+            p.density,
+        ];
+        for v in values {
+            body.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+    out.write_all(&body)?;
+    out.flush()
+}
+
+/// Writes `path` atomically (temporary file in the same folder, then rename).
+pub fn write_ply_file(path: &Path, particles: &[ParticleState], time: f64) -> io::Result<()> {
+    let tmp = path.with_extension("ply.part");
+    let result = std::fs::File::create(&tmp)
+        .and_then(|f| write_ply(io::BufWriter::new(f), particles, time))
+        .and_then(|_| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Reads back a file written by [`write_ply`]: the particles (pressure is
+/// not stored and reads as 0) and the time from the comment.
+pub fn read_ply(mut input: impl BufRead) -> io::Result<(Vec<ParticleState>, f64)> {
+    let bad = |m: &str| io::Error::new(io::ErrorKind::InvalidData, m.to_string());
+    let mut count = None;
+    let mut time = 0.0;
+    let mut properties = Vec::new();
+    loop {
+        let mut line = String::new();
+        if input.read_line(&mut line)? == 0 {
+            return Err(bad("PLY header ends early"));
+        }
+        let words: Vec<&str> = line.split_whitespace().collect();
+        match words.as_slice() {
+            ["end_header"] => break,
+            ["format", f, _] if *f != "binary_little_endian" => {
+                return Err(bad("not binary little-endian"));
+            }
+            ["comment", "onde", "time", t] => time = t.parse().map_err(|_| bad("bad time"))?,
+            ["element", "vertex", n] => {
+                count = Some(n.parse::<usize>().map_err(|_| bad("bad count"))?)
+            }
+            ["property", "float", name] => properties.push(name.to_string()),
+            _ => {}
+        }
+    }
+    if properties != PROPERTIES {
+        return Err(bad("unexpected vertex properties"));
+    }
+    let count = count.ok_or_else(|| bad("no vertex element"))?;
+    let mut body = vec![0u8; count * 28];
+    input.read_exact(&mut body)?;
+    let particles = body
+        .chunks_exact(28)
+        .map(|c| {
+            let f = |i: usize| f32::from_le_bytes(c[4 * i..4 * i + 4].try_into().unwrap());
+            ParticleState {
+                position: Vec3::new(f(0), f(1), f(2)),
+                velocity: Vec3::new(f(3), f(4), f(5)),
+                density: f(6),
+                pressure: 0.0,
+            }
+        })
+        .collect();
+    Ok((particles, time))
+}
+
+/// Aggregate measures of a particle set, as the stats lines report them.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Summary {
+    pub count: usize,
+    /// Mean of |ρ − ρ0| / ρ0.
+    pub mean_density_error: f64,
+    /// Max of |ρ − ρ0| / ρ0.
+    pub max_density_error: f64,
+    pub max_speed: f64,
+    /// J.
+    pub kinetic_energy: f64,
+}
+
+impl Summary {
+    pub fn of(particles: &[ParticleState], mass: f32, rest_density: f32) -> Self {
+        let mut s = Summary {
+            count: particles.len(),
+            ..Default::default()
+        };
+        for p in particles {
+            let err = ((p.density - rest_density) / rest_density).abs() as f64;
+            s.mean_density_error += err;
+            s.max_density_error = s.max_density_error.max(err);
+            let v2 = p.velocity.length_squared() as f64;
+            s.max_speed = s.max_speed.max(v2.sqrt());
+            s.kinetic_energy += 0.5 * mass as f64 * v2;
+        }
+        s.mean_density_error /= particles.len().max(1) as f64;
+        s
+    }
+}

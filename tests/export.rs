@@ -1,0 +1,113 @@
+//! PLY export reads back to what was written; stage timings come from the
+//! adapter's timestamp queries exactly when it has them.
+
+mod common;
+
+use common::gpu;
+use onde_sph::export::{Summary, read_ply, write_ply, write_ply_file};
+use onde_sph::setup::dam_break;
+use onde_sph::{Fluid, STAGES};
+
+#[test]
+fn exported_ply_reads_back_to_the_particles() {
+    let g = gpu();
+    let (params, particles) = dam_break(2000);
+    let mut fluid = Fluid::new(&g.device, &g.queue, params, &particles).unwrap();
+    let mut enc = g.device.create_command_encoder(&Default::default());
+    fluid.step(&mut enc, 1.0 / 60.0);
+    g.queue.submit([enc.finish()]);
+    let ps = fluid.read_particles().unwrap();
+    let dir = std::env::temp_dir().join(format!("onde-ply-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("frame_000001.ply");
+    write_ply_file(&path, &ps, fluid.time()).unwrap();
+    assert!(
+        !dir.join("frame_000001.ply.part").exists(),
+        "temporary file left behind"
+    );
+    let bytes = std::fs::read(&path).unwrap();
+    let header_end = bytes
+        .windows(11)
+        .position(|w| w == b"end_header\n")
+        .unwrap()
+        + 11;
+    assert_eq!(
+        bytes.len() - header_end,
+        ps.len() * 7 * 4,
+        "7 floats per vertex"
+    );
+    let (back, time) = read_ply(std::io::BufReader::new(&bytes[..])).unwrap();
+    assert!((time - fluid.time()).abs() < 1e-9);
+    assert_eq!(back.len(), ps.len());
+    for (a, b) in back.iter().zip(&ps) {
+        assert_eq!(
+            (a.position, a.velocity, a.density),
+            (b.position, b.velocity, b.density)
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn ply_to_an_unwritable_place_fails_cleanly() {
+    let path = std::path::Path::new("/proc/onde-no-such-dir/frame.ply");
+    assert!(write_ply_file(path, &[], 0.0).is_err());
+    let mut sink = Vec::new();
+    write_ply(&mut sink, &[], 0.5).unwrap();
+    assert!(String::from_utf8_lossy(&sink).contains("element vertex 0"));
+}
+
+#[test]
+fn summary_agrees_with_the_particles() {
+    let (params, particles) = dam_break(500);
+    let d = params.derive().unwrap();
+    let mut ps: Vec<onde_sph::ParticleState> = particles
+        .iter()
+        .map(|p| onde_sph::ParticleState {
+            position: p.position,
+            velocity: p.velocity,
+            density: 1000.0,
+            pressure: 0.0,
+        })
+        .collect();
+    ps[0].density = 1100.0;
+    ps[1].velocity = glam::Vec3::new(3.0, 4.0, 0.0);
+    let s = Summary::of(&ps, d.mass, 1000.0);
+    assert_eq!(s.count, ps.len());
+    assert!((s.max_density_error - 0.1).abs() < 1e-6);
+    assert!((s.mean_density_error - 0.1 / ps.len() as f64).abs() < 1e-9);
+    assert!((s.max_speed - 5.0).abs() < 1e-6);
+    assert!((s.kinetic_energy - 0.5 * d.mass as f64 * 25.0).abs() < 1e-9);
+}
+
+#[test]
+fn stage_timings_exist_exactly_with_timestamp_queries() {
+    let g = gpu();
+    let (params, particles) = dam_break(4000);
+    let mut fluid = Fluid::new(&g.device, &g.queue, params, &particles).unwrap();
+    for _ in 0..4 {
+        let mut enc = g.device.create_command_encoder(&Default::default());
+        fluid.step(&mut enc, 1.0 / 60.0);
+        g.queue.submit([enc.finish()]);
+        fluid.fetch_timings();
+        g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    }
+    let has = g
+        .device
+        .features()
+        .contains(wgpu::Features::TIMESTAMP_QUERY);
+    let timings = fluid.stage_timings();
+    assert_eq!(
+        timings.is_some(),
+        has,
+        "timings {timings:?}, timestamp queries {has}"
+    );
+    if let Some(ms) = timings {
+        assert_eq!(ms.len(), STAGES.len());
+        assert!(ms.iter().all(|t| t.is_finite() && *t >= 0.0));
+        assert!(
+            ms.iter().sum::<f32>() > 0.0,
+            "all stages took no time: {ms:?}"
+        );
+    }
+}
