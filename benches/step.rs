@@ -45,6 +45,7 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(4));
     let mut table = Vec::new();
+    let mut stages = Vec::new();
     for n in sizes() {
         let (params, particles) = dam_break(n);
         let count = particles.len();
@@ -61,6 +62,22 @@ fn bench(c: &mut Criterion) {
         let c = mean_ms(5, || {
             twin.step(dt);
         });
+        // per-stage GPU time of one sub-step, where the adapter has timestamps
+        for _ in 0..3 {
+            gpu_step(&gpu, &mut fluid);
+            fluid.fetch_timings();
+            gpu.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .unwrap();
+        }
+        if let Some(ms) = fluid.stage_timings() {
+            let parts: Vec<String> = onde_sph::STAGES
+                .iter()
+                .zip(ms)
+                .map(|(s, t)| format!("{s} {t:.2}"))
+                .collect();
+            stages.push(format!("N = {count}: {} (ms)", parts.join(", ")));
+        }
         table.push((count, g, c));
     }
     group.finish();
@@ -76,6 +93,9 @@ fn bench(c: &mut Criterion) {
             c * 1e6 / n as f64,
             c / g
         );
+    }
+    for line in stages {
+        println!("stages, {line}");
     }
 }
 

@@ -1,15 +1,32 @@
 // sort::scatter — writes each pair to its sorted slot for the current digit.
-// The tile is read in 4 rounds of 256; within a round, a thread's rank among
-// equal digits comes from a workgroup scan of one-hot counters packed four
-// digits per u32 (8 bits each: an exclusive rank is at most 255, so it never
-// carries; the inclusive total may, which is why totals use excl + own).
+// Each thread owns 4 consecutive pairs of the tile. A thread's rank among
+// equal digits is (equal digits in earlier threads) + (equal digits earlier
+// in its own four): the first term comes from one workgroup scan of per-thread
+// digit counts, packed two 16-bit counters per u32 (16 digits = 8 u32 = two
+// vec4), which cannot carry since a tile holds 1024 pairs.
 
-var<workgroup> scan: array<vec4<u32>, 256>;
+const PER_THREAD: u32 = 4u;
+
+var<workgroup> scan_lo: array<vec4<u32>, 256>; // digits 0..7
+var<workgroup> scan_hi: array<vec4<u32>, 256>; // digits 8..15
 var<workgroup> digit_base: array<u32, 16>;
-var<workgroup> round_total: array<u32, 16>;
 
-fn field(packed: vec4<u32>, d: u32) -> u32 {
-    return (packed[d >> 2u] >> ((d & 3u) * 8u)) & 0xffu;
+fn one_hot(d: u32) -> array<vec4<u32>, 2> {
+    var v = array<vec4<u32>, 2>(vec4<u32>(0u), vec4<u32>(0u));
+    let word = d >> 1u;           // 0..7
+    v[word >> 2u][word & 3u] = 1u << ((d & 1u) * 16u);
+    return v;
+}
+
+fn count_of(lo: vec4<u32>, hi: vec4<u32>, d: u32) -> u32 {
+    let word = d >> 1u;
+    var w: u32;
+    if word < 4u {
+        w = lo[word];
+    } else {
+        w = hi[word - 4u];
+    }
+    return (w >> ((d & 1u) * 16u)) & 0xffffu;
 }
 
 @compute @workgroup_size(256)
@@ -17,46 +34,50 @@ fn main(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) wid: v
     if lid < RADIX {
         digit_base[lid] = counts[lid * sp.num_tiles + wid.x];
     }
-    let base = wid.x * TILE;
-    for (var r = 0u; r < TILE / WG; r++) {
-        let i = base + r * WG + lid;
-        let valid = i < sp.n;
-        var key = 0u;
-        var val = 0u;
-        var d = 0u;
-        var own = vec4<u32>(0u);
-        if valid {
-            key = keys_in[i];
-            val = vals_in[i];
-            d = digit_of(key);
-            own[d >> 2u] = 1u << ((d & 3u) * 8u);
+    let first = wid.x * TILE + lid * PER_THREAD;
+    var keys: array<u32, 4>;
+    var vals: array<u32, 4>;
+    var local_rank: array<u32, 4>;
+    var lo = vec4<u32>(0u);
+    var hi = vec4<u32>(0u);
+    for (var e = 0u; e < PER_THREAD; e++) {
+        let i = first + e;
+        if i < sp.n {
+            keys[e] = keys_in[i];
+            vals[e] = vals_in[i];
+            let d = digit_of(keys[e]);
+            local_rank[e] = count_of(lo, hi, d);
+            let h = one_hot(d);
+            lo += h[0];
+            hi += h[1];
         }
-        scan[lid] = own;
-        workgroupBarrier();
-        for (var off = 1u; off < WG; off <<= 1u) {
-            var v = scan[lid];
-            if lid >= off {
-                v += scan[lid - off];
-            }
-            workgroupBarrier();
-            scan[lid] = v;
-            workgroupBarrier();
-        }
-        let excl = scan[lid] - own;
-        if valid {
-            let dst = digit_base[d] + field(excl, d);
-            keys_out[dst] = key;
-            vals_out[dst] = val;
-        }
-        if lid == WG - 1u {
-            for (var k = 0u; k < RADIX; k++) {
-                round_total[k] = field(excl, k) + field(own, k);
-            }
+    }
+    let own_lo = lo;
+    let own_hi = hi;
+    scan_lo[lid] = lo;
+    scan_hi[lid] = hi;
+    workgroupBarrier();
+    for (var off = 1u; off < WG; off <<= 1u) {
+        var a = scan_lo[lid];
+        var b = scan_hi[lid];
+        if lid >= off {
+            a += scan_lo[lid - off];
+            b += scan_hi[lid - off];
         }
         workgroupBarrier();
-        if lid < RADIX {
-            digit_base[lid] += round_total[lid];
-        }
+        scan_lo[lid] = a;
+        scan_hi[lid] = b;
         workgroupBarrier();
+    }
+    let excl_lo = scan_lo[lid] - own_lo;
+    let excl_hi = scan_hi[lid] - own_hi;
+    for (var e = 0u; e < PER_THREAD; e++) {
+        let i = first + e;
+        if i < sp.n {
+            let d = digit_of(keys[e]);
+            let dst = digit_base[d] + count_of(excl_lo, excl_hi, d) + local_rank[e];
+            keys_out[dst] = keys[e];
+            vals_out[dst] = vals[e];
+        }
     }
 }

@@ -38,3 +38,26 @@ pub fn dam_break(n: usize) -> (FluidParams, Vec<Particle>) {
     let particles = fill_box(Aabb::new(Vec3::ZERO, block), spacing);
     (params, particles)
 }
+
+/// Drops particles that start inside (or within `margin` of) a solid
+/// collider, where the constraint would fling them out.
+pub fn remove_inside(particles: &mut Vec<Particle>, colliders: &[crate::Collider], margin: f32) {
+    let sp = crate::gpu_types::SimParams {
+        substep_alpha: 1.0,
+        ..bytemuck::Zeroable::zeroed()
+    };
+    let gpu: Vec<crate::gpu_types::GpuCollider> = colliders.iter().map(Into::into).collect();
+    particles.retain(|p| {
+        gpu.iter()
+            .all(|c| crate::cpu::collider_surface(&sp, c, p.position).0 > margin)
+    });
+}
+
+/// The spacing that fills `blocks` with about `n` particles.
+pub fn spacing_for_count(blocks: &[Aabb], n: usize) -> f32 {
+    let volume: f32 = blocks
+        .iter()
+        .map(|b| b.size().max(Vec3::ZERO).element_product())
+        .sum();
+    (volume / n.max(1) as f32).cbrt()
+}

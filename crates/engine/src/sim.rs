@@ -1,0 +1,247 @@
+//! Builds the fluid of a level and runs it without a window: headless runs,
+//! PLY export and JSON-lines statistics (`onde --headless`).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use onde_sph::export::{Summary, write_ply_file};
+use onde_sph::setup::{remove_inside, spacing_for_count};
+use onde_sph::{Fluid, FluidError, FluidParams, Particle};
+
+use crate::level::Level;
+use crate::scene::Scene;
+
+/// How the level's fluid is sized.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SizeOptions {
+    /// About this many particles (the spacing follows); `None`: the level's.
+    pub particles: Option<usize>,
+}
+
+/// The level's parameters and particles, with the size options applied and
+/// nobody starting inside a collider.
+pub fn level_fluid(level: &Level, scene: &Scene, size: SizeOptions) -> (FluidParams, Vec<Particle>) {
+    let mut params = level.fluid_params();
+    if let Some(n) = size.particles {
+        params.particle_spacing = spacing_for_count(&level.fluid_blocks, n);
+    }
+    let mut particles: Vec<Particle> = level
+        .fluid_blocks
+        .iter()
+        .flat_map(|b| onde_sph::setup::fill_box(*b, params.particle_spacing))
+        .collect();
+    remove_inside(&mut particles, &scene.colliders(), 0.5 * params.particle_spacing);
+    (params, particles)
+}
+
+/// A fluid for the level on `device`, colliders set.
+pub fn build_fluid(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    level: &Level,
+    scene: &Scene,
+    size: SizeOptions,
+) -> Result<Fluid, FluidError> {
+    let (params, particles) = level_fluid(level, scene, size);
+    let mut fluid = Fluid::new(device, queue, params, &particles)?;
+    fluid.set_colliders(&scene.colliders())?;
+    Ok(fluid)
+}
+
+/// One line of `--stats`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameStats {
+    pub frame: u32,
+    pub time: f64,
+    pub summary: Summary,
+    pub ms_per_step: f64,
+}
+
+impl FrameStats {
+    /// A JSON object on one line.
+    pub fn json(&self) -> String {
+        let s = &self.summary;
+        format!(
+            "{{\"frame\":{},\"time\":{:.6},\"particles\":{},\"mean_density_error\":{:.6e},\"max_density_error\":{:.6e},\"max_speed\":{:.6},\"kinetic_energy\":{:.6e},\"ms_per_step\":{:.3}}}",
+            self.frame,
+            self.time,
+            s.count,
+            s.mean_density_error,
+            s.max_density_error,
+            s.max_speed,
+            s.kinetic_energy,
+            self.ms_per_step
+        )
+    }
+}
+
+/// What `--headless` was asked to do.
+#[derive(Clone, Debug, Default)]
+pub struct HeadlessOptions {
+    pub frames: u32,
+    /// Simulated seconds per frame.
+    pub frame_dt: f32,
+    pub export_dir: Option<PathBuf>,
+    pub export_every: u32,
+    pub stats: Option<PathBuf>,
+    pub size: SizeOptions,
+}
+
+/// The closing line of a headless run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunSummary {
+    pub frames: u32,
+    pub particles: usize,
+    pub simulated: f64,
+    pub wall: f64,
+    pub mean_ms_per_frame: f64,
+    pub mean_density_error: f64,
+    pub max_density_error: f64,
+    pub exported: u32,
+}
+
+impl std::fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} frames, {} particles, {:.3} s simulated in {:.2} s wall, {:.2} ms/frame, density error mean {:.3} % max {:.3} %, {} PLY files",
+            self.frames,
+            self.particles,
+            self.simulated,
+            self.wall,
+            self.mean_ms_per_frame,
+            100.0 * self.mean_density_error,
+            100.0 * self.max_density_error,
+            self.exported
+        )
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum HeadlessError {
+    #[error("{0}")]
+    Fluid(#[from] FluidError),
+    #[error("export folder {path}: {source}")]
+    ExportDir { path: PathBuf, source: std::io::Error },
+    #[error("stats file {path}: {source}")]
+    Stats { path: PathBuf, source: std::io::Error },
+    #[error("writing {path}: {source}")]
+    Export { path: PathBuf, source: std::io::Error },
+    #[error("--export-every must be at least 1")]
+    ExportEvery,
+    #[error("the simulation produced a non-finite value at frame {frame}")]
+    NotFinite { frame: u32 },
+}
+
+/// Checks the export folder can be written, before any work.
+fn prepare_dir(dir: &Path) -> Result<(), HeadlessError> {
+    let err = |source| HeadlessError::ExportDir {
+        path: dir.to_path_buf(),
+        source,
+    };
+    std::fs::create_dir_all(dir).map_err(err)?;
+    let probe = dir.join(".onde-write-test");
+    std::fs::write(&probe, b"").map_err(err)?;
+    std::fs::remove_file(&probe).map_err(err)
+}
+
+/// Runs `fluid` for `opts.frames` frames; `on_frame` sees every frame.
+/// The stats file is written under a temporary name and renamed at the
+/// end, so a failed run leaves no partial file.
+pub fn run_headless(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    fluid: &mut Fluid,
+    opts: &HeadlessOptions,
+    mut on_frame: impl FnMut(&FrameStats),
+) -> Result<RunSummary, HeadlessError> {
+    if let Some(dir) = &opts.export_dir {
+        if opts.export_every == 0 {
+            return Err(HeadlessError::ExportEvery);
+        }
+        prepare_dir(dir)?;
+    }
+    let stats_tmp = opts.stats.as_ref().map(|p| p.with_extension("jsonl.part"));
+    let mut stats = match (&opts.stats, &stats_tmp) {
+        (Some(path), Some(tmp)) => Some(std::io::BufWriter::new(
+            std::fs::File::create(tmp).map_err(|source| HeadlessError::Stats {
+                path: path.clone(),
+                source,
+            })?,
+        )),
+        _ => None,
+    };
+    let result = (|| {
+        let params = *fluid.params();
+        let mass = fluid.derived().mass;
+        let start = Instant::now();
+        let mut summary = RunSummary {
+            particles: fluid.len(),
+            ..Default::default()
+        };
+        let mut error_sum = 0.0;
+        for frame in 1..=opts.frames {
+            let t = Instant::now();
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("headless frame"),
+            });
+            fluid.step(&mut encoder, opts.frame_dt);
+            queue.submit([encoder.finish()]);
+            let particles = fluid.read_particles()?;
+            let ms = t.elapsed().as_secs_f64() * 1e3;
+            let s = Summary::of(&particles, mass, params.rest_density);
+            if !(s.kinetic_energy.is_finite() && s.mean_density_error.is_finite()) {
+                return Err(HeadlessError::NotFinite { frame });
+            }
+            let line = FrameStats {
+                frame,
+                time: fluid.time(),
+                summary: s,
+                ms_per_step: ms,
+            };
+            if let (Some(w), Some(path)) = (stats.as_mut(), &opts.stats) {
+                writeln!(w, "{}", line.json()).map_err(|source| HeadlessError::Stats {
+                    path: path.clone(),
+                    source,
+                })?;
+            }
+            if let Some(dir) = &opts.export_dir
+                && frame % opts.export_every == 0
+            {
+                let path = dir.join(format!("frame_{frame:06}.ply"));
+                write_ply_file(&path, &particles, fluid.time())
+                    .map_err(|source| HeadlessError::Export { path, source })?;
+                summary.exported += 1;
+            }
+            error_sum += s.mean_density_error;
+            summary.max_density_error = summary.max_density_error.max(s.max_density_error);
+            on_frame(&line);
+        }
+        summary.frames = opts.frames;
+        summary.simulated = fluid.time();
+        summary.wall = start.elapsed().as_secs_f64();
+        summary.mean_ms_per_frame = 1e3 * summary.wall / opts.frames.max(1) as f64;
+        summary.mean_density_error = error_sum / opts.frames.max(1) as f64;
+        Ok(summary)
+    })();
+    match (result, stats, &opts.stats, &stats_tmp) {
+        (Ok(summary), Some(mut w), Some(path), Some(tmp)) => {
+            w.flush()
+                .and_then(|_| std::fs::rename(tmp, path))
+                .map_err(|source| HeadlessError::Stats {
+                    path: path.clone(),
+                    source,
+                })?;
+            Ok(summary)
+        }
+        (result, _, _, tmp) => {
+            if result.is_err()
+                && let Some(tmp) = tmp
+            {
+                let _ = std::fs::remove_file(tmp);
+            }
+            result
+        }
+    }
+}
