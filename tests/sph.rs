@@ -86,7 +86,6 @@ fn one_step_matches_cpu_twin_stage_by_stage() {
     assert_eq!(g.keys, c.keys, "sorted keys");
     assert_eq!(g.order, c.order, "sorted order");
     assert_eq!(g.cell_start, c.cell_start, "cell starts");
-    assert_eq!(g.cell_end, c.cell_end, "cell ends");
     // density: relative 1e-5; acceleration: 1e-4 of the largest
     for (i, (gs, cs)) in g.sorted_state.iter().zip(&c.sorted_state).enumerate() {
         assert!(
@@ -182,19 +181,18 @@ fn neighbour_sets_equal_brute_force() {
     let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, None);
     let pos: Vec<glam::Vec4> = particles.iter().map(|p| p.position.extend(0.0)).collect();
     let (keys, order) = cpu::sort_pairs(&cpu::hash(&sp, &pos));
-    let (start, end) = cpu::ranges(&keys, d.num_cells());
+    let start = cpu::ranges(&keys, d.num_cells());
     let sorted: Vec<glam::Vec4> = order.iter().map(|&i| pos[i as usize]).collect();
     let grid = cpu::Grid {
         sp: &sp,
         start: &start,
-        end: &end,
         pos: &sorted,
     };
     // and the GPU builds exactly these ranges
     let mut fluid = new_fluid(params, &particles);
     run(&mut fluid, 1);
     let dbg = fluid.read_debug().unwrap();
-    assert_eq!((dbg.cell_start, dbg.cell_end), (start.clone(), end.clone()));
+    assert_eq!(dbg.cell_start, start);
     for i in (0..sorted.len()).step_by(5) {
         let p = sorted[i].truncate();
         let mut found = Vec::new();

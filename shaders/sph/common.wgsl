@@ -50,9 +50,10 @@ struct Collider {
 @group(0) @binding(7) var<storage, read_write> sorted_vel: array<vec4<f32>>;
 @group(0) @binding(8) var<storage, read_write> sorted_state: array<vec2<f32>>; // density, pressure
 @group(0) @binding(9) var<storage, read_write> sorted_accel: array<vec4<f32>>;
+// cell_start[c] = first sorted slot whose key is >= c (num_cells + 1 entries),
+// so cells a..=b hold the slots cell_start[a] .. cell_start[b + 1].
 @group(0) @binding(10) var<storage, read_write> cell_start: array<u32>;
-@group(0) @binding(11) var<storage, read_write> cell_end: array<u32>;
-@group(0) @binding(12) var<storage, read_write> colliders: array<Collider>;
+@group(0) @binding(11) var<storage, read_write> colliders: array<Collider>;
 
 const WG: u32 = 64u;
 const PI: f32 = 3.14159265358979;
@@ -74,8 +75,23 @@ fn cell_key(c: vec3<i32>) -> u32 {
     return u32(c.x) + d.x * (u32(c.y) + d.y * u32(c.z));
 }
 
-fn in_grid(c: vec3<i32>) -> bool {
-    return all(c >= vec3<i32>(0)) && all(c < vec3<i32>(params.grid_dims));
+// The 27 cells around c as 9 runs of consecutive keys (x varies fastest), so
+// each run is one contiguous range of sorted slots.
+struct Run {
+    start: u32,
+    end: u32,
+}
+
+fn neighbour_run(c: vec3<i32>, row: u32) -> Run {
+    let dims = vec3<i32>(params.grid_dims);
+    let y = c.y + i32(row % 3u) - 1;
+    let z = c.z + i32(row / 3u) - 1;
+    if y < 0 || y >= dims.y || z < 0 || z >= dims.z {
+        return Run(0u, 0u);
+    }
+    let x0 = max(c.x - 1, 0);
+    let x1 = min(c.x + 1, dims.x - 1);
+    return Run(cell_start[cell_key(vec3<i32>(x0, y, z))], cell_start[cell_key(vec3<i32>(x1, y, z)) + 1u]);
 }
 
 // Cubic spline, support 2h, normalised in 3D by 1/(pi h^3).

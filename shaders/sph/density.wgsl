@@ -14,22 +14,13 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let support2 = 4.0 * h * h;
     let c = cell_of(p);
     var sum = 0.0;
-    for (var dz = -1; dz <= 1; dz++) {
-        for (var dy = -1; dy <= 1; dy++) {
-            for (var dx = -1; dx <= 1; dx++) {
-                let nc = c + vec3<i32>(dx, dy, dz);
-                if !in_grid(nc) {
-                    continue;
-                }
-                let key = cell_key(nc);
-                let end = cell_end[key];
-                for (var j = cell_start[key]; j < end; j++) {
-                    let d = p - sorted_pos[j].xyz;
-                    let r2 = dot(d, d);
-                    if r2 < support2 {
-                        sum += kernel_w(sqrt(r2), h);
-                    }
-                }
+    for (var row = 0u; row < 9u; row++) {
+        let run = neighbour_run(c, row);
+        for (var j = run.start; j < run.end; j++) {
+            let d = p - sorted_pos[j].xyz;
+            let r2 = dot(d, d);
+            if r2 < support2 {
+                sum += kernel_w(sqrt(r2), h);
             }
         }
     }

@@ -22,28 +22,19 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let c = cell_of(p);
     var f_pressure = vec3<f32>(0.0);
     var f_viscous = vec3<f32>(0.0);
-    for (var dz = -1; dz <= 1; dz++) {
-        for (var dy = -1; dy <= 1; dy++) {
-            for (var dx = -1; dx <= 1; dx++) {
-                let nc = c + vec3<i32>(dx, dy, dz);
-                if !in_grid(nc) {
-                    continue;
-                }
-                let key = cell_key(nc);
-                let end = cell_end[key];
-                for (var j = cell_start[key]; j < end; j++) {
-                    let d = p - sorted_pos[j].xyz;
-                    let r2 = dot(d, d);
-                    if r2 >= support2 || r2 <= 0.0 {
-                        continue; // out of reach, or i itself (or a coincident twin)
-                    }
-                    let r = sqrt(r2);
-                    let sj = sorted_state[j];
-                    let grad = kernel_dw_pressure(r, h) / r * d;
-                    f_pressure -= (p_i / (rho_i * rho_i) + sj.y / (sj.x * sj.x)) * grad;
-                    f_viscous += (sorted_vel[j].xyz - v) / sj.x * kernel_lap(r, h);
-                }
+    for (var row = 0u; row < 9u; row++) {
+        let run = neighbour_run(c, row);
+        for (var j = run.start; j < run.end; j++) {
+            let d = p - sorted_pos[j].xyz;
+            let r2 = dot(d, d);
+            if r2 >= support2 || r2 <= 0.0 {
+                continue; // out of reach, or i itself (or a coincident twin)
             }
+            let r = sqrt(r2);
+            let sj = sorted_state[j];
+            let grad = kernel_dw_pressure(r, h) / r * d;
+            f_pressure -= (p_i / (rho_i * rho_i) + sj.y / (sj.x * sj.x)) * grad;
+            f_viscous += (sorted_vel[j].xyz - v) / sj.x * kernel_lap(r, h);
         }
     }
     // wall term from the same energy: rho_i gains rest_density * phi(x_i)

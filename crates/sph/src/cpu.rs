@@ -17,7 +17,6 @@ pub struct CpuStages {
     pub keys: Vec<u32>,
     pub order: Vec<u32>,
     pub cell_start: Vec<u32>,
-    pub cell_end: Vec<u32>,
     pub sorted_state: Vec<[f32; 2]>,
     pub sorted_accel: Vec<Vec3>,
 }
@@ -128,13 +127,12 @@ impl CpuFluid {
     pub fn substep(&mut self, sp: &SimParams, colliders: &[GpuCollider]) {
         let keys = hash(sp, &self.pos);
         let (keys, order) = sort_pairs(&keys);
-        let (start, end) = ranges(&keys, sp.grid_dims.iter().product());
+        let start = ranges(&keys, sp.grid_dims.iter().product());
         let sorted_pos: Vec<Vec4> = order.iter().map(|&i| self.pos[i as usize]).collect();
         let sorted_vel: Vec<Vec4> = order.iter().map(|&i| self.vel[i as usize]).collect();
         let grid = Grid {
             sp,
             start: &start,
-            end: &end,
             pos: &sorted_pos,
         };
         let state = density(&grid, colliders);
@@ -162,7 +160,6 @@ impl CpuFluid {
             keys,
             order,
             cell_start: start,
-            cell_end: end,
             sorted_state: state,
             sorted_accel: accel,
         };
@@ -188,11 +185,6 @@ pub fn cell_key(sp: &SimParams, c: IVec3) -> u32 {
     c.x as u32 + d[0] * (c.y as u32 + d[1] * c.z as u32)
 }
 
-fn in_grid(sp: &SimParams, c: IVec3) -> bool {
-    let d = sp.grid_dims;
-    c.cmpge(IVec3::ZERO).all() && c.x < d[0] as i32 && c.y < d[1] as i32 && c.z < d[2] as i32
-}
-
 /// `sph::hash`.
 pub fn hash(sp: &SimParams, pos: &[Vec4]) -> Vec<u32> {
     pos.par_iter()
@@ -207,44 +199,39 @@ pub fn sort_pairs(keys: &[u32]) -> (Vec<u32>, Vec<u32>) {
     pairs.into_iter().unzip()
 }
 
-/// `sph::ranges`.
-pub fn ranges(sorted_keys: &[u32], num_cells: u32) -> (Vec<u32>, Vec<u32>) {
-    let mut start = vec![0u32; num_cells as usize];
-    let mut end = vec![0u32; num_cells as usize];
-    for (i, &k) in sorted_keys.iter().enumerate() {
-        if i == 0 || sorted_keys[i - 1] != k {
-            start[k as usize] = i as u32;
-        }
-        if i + 1 == sorted_keys.len() || sorted_keys[i + 1] != k {
-            end[k as usize] = i as u32 + 1;
-        }
-    }
-    (start, end)
+/// `sph::ranges`: for every cell c in 0..=num_cells, the first sorted slot
+/// whose key is >= c.
+pub fn ranges(sorted_keys: &[u32], num_cells: u32) -> Vec<u32> {
+    (0..=num_cells)
+        .map(|c| sorted_keys.partition_point(|&k| k < c) as u32)
+        .collect()
 }
 
 /// The sorted particles and their cell ranges.
 pub struct Grid<'a> {
     pub sp: &'a SimParams,
     pub start: &'a [u32],
-    pub end: &'a [u32],
     pub pos: &'a [Vec4],
 }
 
 impl Grid<'_> {
     /// Calls `f(j)` for every sorted slot in the 27 cells around `p`, in the
-    /// kernels' order (z, then y, then x, then slot).
+    /// kernels' order: 9 runs of 3 consecutive cells (z, then y), each a
+    /// contiguous range of slots.
     pub fn for_neighbours(&self, p: Vec3, mut f: impl FnMut(usize)) {
         let c = cell_of(self.sp, p);
+        let d = self.sp.grid_dims.map(|v| v as i32);
         for dz in -1..=1 {
             for dy in -1..=1 {
-                for dx in -1..=1 {
-                    let nc = c + IVec3::new(dx, dy, dz);
-                    if !in_grid(self.sp, nc) {
-                        continue;
-                    }
-                    let key = cell_key(self.sp, nc) as usize;
-                    (self.start[key]..self.end[key]).for_each(|j| f(j as usize));
+                let (y, z) = (c.y + dy, c.z + dz);
+                if y < 0 || y >= d[1] || z < 0 || z >= d[2] {
+                    continue;
                 }
+                let x0 = (c.x - 1).max(0);
+                let x1 = (c.x + 1).min(d[0] - 1);
+                let first = cell_key(self.sp, IVec3::new(x0, y, z)) as usize;
+                let last = cell_key(self.sp, IVec3::new(x1, y, z)) as usize;
+                (self.start[first]..self.start[last + 1]).for_each(|j| f(j as usize));
             }
         }
     }

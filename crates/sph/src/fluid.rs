@@ -28,15 +28,15 @@ const WG: u32 = 64;
 const SLOT: u64 = 256;
 const MAX_GROUPS_X: u32 = 65535;
 /// Storage buffers bound by the sph passes (`shaders/sph/common.wgsl`).
-const STORAGE_BINDINGS: u32 = 12;
+const STORAGE_BINDINGS: u32 = 11;
 
 /// Internal buffers of the last sub-step, read back for tests.
 #[derive(Clone, Debug, Default)]
 pub struct DebugState {
     pub keys: Vec<u32>,
     pub order: Vec<u32>,
+    /// First sorted slot with key >= c, for every cell c and one past.
     pub cell_start: Vec<u32>,
-    pub cell_end: Vec<u32>,
     /// (density, pressure) per sorted slot.
     pub sorted_state: Vec<[f32; 2]>,
     /// Acceleration per sorted slot.
@@ -65,7 +65,6 @@ struct Buffers {
     sorted_state: wgpu::Buffer,
     sorted_accel: wgpu::Buffer,
     cell_start: wgpu::Buffer,
-    cell_end: wgpu::Buffer,
     colliders: wgpu::Buffer,
 }
 
@@ -208,7 +207,7 @@ impl Fluid {
         )?;
         check_limit(
             "max_storage_buffer_binding_size",
-            4 * derived.num_cells() as u64,
+            4 * (derived.num_cells() as u64 + 1),
             limits.max_storage_buffer_binding_size,
         )?;
         let n = particles.len() as u32;
@@ -253,8 +252,7 @@ impl Fluid {
             sorted_vel: empty("sph::sorted_vel", 16 * n64),
             sorted_state: empty("sph::sorted_state", 8 * n64),
             sorted_accel: empty("sph::sorted_accel", 16 * n64),
-            cell_start: empty("sph::cell_start", 4 * cells),
-            cell_end: empty("sph::cell_end", 4 * cells),
+            cell_start: empty("sph::cell_start", 4 * (cells + 1)),
             colliders: empty(
                 "sph::colliders",
                 (size_of::<GpuCollider>() * MAX_COLLIDERS) as u64,
@@ -299,7 +297,6 @@ impl Fluid {
             &b.sorted_state,
             &b.sorted_accel,
             &b.cell_start,
-            &b.cell_end,
             &b.colliders,
         ];
         let mut group_entries = vec![wgpu::BindGroupEntry {
@@ -513,8 +510,8 @@ impl Fluid {
         }
     }
 
-    fn groups(&self) -> (u32, u32) {
-        let groups = self.n.div_ceil(WG);
+    fn groups(threads: u32) -> (u32, u32) {
+        let groups = threads.div_ceil(WG);
         let x = groups.min(MAX_GROUPS_X);
         (x, groups.div_ceil(x))
     }
@@ -538,7 +535,13 @@ impl Fluid {
         offset: u32,
         timed: bool,
     ) {
-        let (x, y) = self.groups();
+        // ranges runs over cells (and one past), the rest over particles
+        let threads = if stage == 2 {
+            self.derived.num_cells() + 1
+        } else {
+            self.n
+        };
+        let (x, y) = Self::groups(threads);
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some(STAGES[stage]),
             timestamp_writes: self.timestamps(timed, stage),
@@ -554,8 +557,6 @@ impl Fluid {
         self.pass(encoder, 0, &p.hash, offset, timed);
         self.sort
             .encode(encoder, &self.sort_binding, self.timestamps(timed, 1));
-        encoder.clear_buffer(&self.buffers.cell_start, 0, None);
-        encoder.clear_buffer(&self.buffers.cell_end, 0, None);
         self.pass(encoder, 2, &p.ranges, offset, timed);
         self.pass(encoder, 3, &p.reorder, offset, timed);
         self.pass(encoder, 4, &p.density, offset, timed);
@@ -600,7 +601,6 @@ impl Fluid {
             keys: self.read(&b.keys)?,
             order: self.read(&b.order)?,
             cell_start: self.read(&b.cell_start)?,
-            cell_end: self.read(&b.cell_end)?,
             sorted_state: self.read(&b.sorted_state)?,
             sorted_accel: self.read(&b.sorted_accel)?,
         })
