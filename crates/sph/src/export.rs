@@ -106,9 +106,11 @@ pub fn read_ply(mut input: impl BufRead) -> io::Result<(Vec<ParticleState>, f64)
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Summary {
     pub count: usize,
-    /// Mean of |ρ − ρ0| / ρ0.
+    /// Mean compression max(ρ − ρ0, 0) / ρ0: how far the fluid is from
+    /// incompressible. A free surface's deficit (ρ < ρ0 because half the
+    /// kernel is empty) is not counted, as in the SPH literature.
     pub mean_density_error: f64,
-    /// Max of |ρ − ρ0| / ρ0.
+    /// Max compression max(ρ − ρ0, 0) / ρ0.
     pub max_density_error: f64,
     pub max_speed: f64,
     /// J.
@@ -122,7 +124,7 @@ impl Summary {
             ..Default::default()
         };
         for p in particles {
-            let err = ((p.density - rest_density) / rest_density).abs() as f64;
+            let err = ((p.density - rest_density) / rest_density).max(0.0) as f64;
             s.mean_density_error += err;
             s.max_density_error = s.max_density_error.max(err);
             let v2 = p.velocity.length_squared() as f64;
