@@ -115,7 +115,7 @@ impl FluidRenderer {
                 module: &module,
                 entry_point: Some("vs_main"),
                 compilation_options: Default::default(),
-                buffers: &[instance(0), instance(1)],
+                buffers: &[Some(instance(0)), Some(instance(1))],
             },
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: Some(wgpu::DepthStencilState {

@@ -1,1 +1,40 @@
+//! Onde's small first-person engine: levels read from RON files, a scene of
+//! entities, a camera, picking and dragging, a renderer that draws into any
+//! `TextureView` (window or offscreen), and the winit app around them.
+//!
+//! The fluid plugs in through [`hook::FluidHook`]: it is told when a level
+//! loads, steps once a frame with the scene's colliders, and draws inside
+//! the main render pass.
 
+pub mod app;
+pub mod camera;
+pub mod fluid_hook;
+mod fluid_panel;
+pub mod fluid_render;
+pub mod game;
+pub mod hook;
+pub mod input;
+pub mod level;
+pub mod offscreen;
+pub mod picking;
+pub mod render;
+pub mod scene;
+pub mod sim;
+pub mod ui;
+
+/// The image crate the offscreen renderer returns its pixels in.
+pub use image;
+
+pub use app::{AppOptions, run};
+pub use camera::{Camera, Ray};
+pub use game::Game;
+pub use hook::{FluidHook, InteractionState, Mode, NoFluid};
+pub use input::InputState;
+pub use level::{
+    CameraStart, DEFAULT_LEVEL, EntityDesc, Level, LevelError, MeshKind, available_levels,
+    load_level, resolve_level,
+};
+pub use offscreen::{Offscreen, render_game, render_to_png};
+pub use picking::{Drag, pick};
+pub use render::{DEPTH_FORMAT, FrameContext, Renderer};
+pub use scene::{Entity, EntityId, Scene};

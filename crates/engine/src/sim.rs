@@ -21,7 +21,11 @@ pub struct SizeOptions {
 
 /// The level's parameters and particles, with the size options applied and
 /// nobody starting inside a collider.
-pub fn level_fluid(level: &Level, scene: &Scene, size: SizeOptions) -> (FluidParams, Vec<Particle>) {
+pub fn level_fluid(
+    level: &Level,
+    scene: &Scene,
+    size: SizeOptions,
+) -> (FluidParams, Vec<Particle>) {
     let mut params = level.fluid_params();
     if let Some(n) = size.particles {
         params.particle_spacing = spacing_for_count(&level.fluid_blocks, n);
@@ -31,7 +35,11 @@ pub fn level_fluid(level: &Level, scene: &Scene, size: SizeOptions) -> (FluidPar
         .iter()
         .flat_map(|b| onde_sph::setup::fill_box(*b, params.particle_spacing))
         .collect();
-    remove_inside(&mut particles, &scene.colliders(), 0.5 * params.particle_spacing);
+    remove_inside(
+        &mut particles,
+        &scene.colliders(),
+        0.5 * params.particle_spacing,
+    );
     (params, particles)
 }
 
@@ -123,11 +131,20 @@ pub enum HeadlessError {
     #[error("{0}")]
     Fluid(#[from] FluidError),
     #[error("export folder {path}: {source}")]
-    ExportDir { path: PathBuf, source: std::io::Error },
+    ExportDir {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("stats file {path}: {source}")]
-    Stats { path: PathBuf, source: std::io::Error },
+    Stats {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("writing {path}: {source}")]
-    Export { path: PathBuf, source: std::io::Error },
+    Export {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("--export-every must be at least 1")]
     ExportEvery,
     #[error("the simulation produced a non-finite value at frame {frame}")]

@@ -1,0 +1,315 @@
+//! The SPH fluid inside the game: built from each level, stepped by real
+//! elapsed time, pushed and pulled by the pointer, drawn from its own GPU
+//! buffers, tuned live from an egui panel.
+
+use std::time::Instant;
+
+use onde_sph::{Fluid, FluidError, FluidParams, Pointer, STAGES, StepReport};
+
+use crate::camera::Camera;
+use crate::fluid_render::{ColorMode, FluidRenderer, FluidStyle};
+use crate::hook::{FluidHook, InteractionState, Mode};
+use crate::level::Level;
+use crate::render::{FrameContext, Renderer};
+use crate::scene::Scene;
+use crate::sim::{SizeOptions, level_fluid};
+
+/// The longest frame the fluid takes as one: after a stall (a window drag,
+/// a level load) it does not try to catch up.
+const MAX_FRAME_DT: f32 = 0.1;
+
+/// What the panel and the pointer can change, with the ranges the panel
+/// allows; every value in range keeps the fluid stable (tests/fluid_game.rs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Controls {
+    pub color_mode: ColorMode,
+    pub paused: bool,
+    /// Radius of the push/pull tube around the pointer ray (m).
+    pub pointer_radius: f32,
+    /// Acceleration at the ray (m/s²).
+    pub pointer_strength: f32,
+    pub size: SizeOptions,
+}
+
+impl Default for Controls {
+    fn default() -> Self {
+        Self {
+            color_mode: ColorMode::Speed,
+            paused: false,
+            pointer_radius: 0.15,
+            pointer_strength: 40.0,
+            size: SizeOptions::default(),
+        }
+    }
+}
+
+pub const STIFFNESS_RANGE: std::ops::RangeInclusive<f32> = 50.0..=5000.0;
+pub const VISCOSITY_RANGE: std::ops::RangeInclusive<f32> = 0.0..=20.0;
+pub const SPACING_RANGE: std::ops::RangeInclusive<f32> = 0.025..=0.1;
+pub const SUBSTEP_RANGE: std::ops::RangeInclusive<u32> = 1..=64;
+pub const GRAVITY_RANGE: std::ops::RangeInclusive<f32> = -30.0..=30.0;
+pub const POINTER_RADIUS_RANGE: std::ops::RangeInclusive<f32> = 0.02..=0.6;
+pub const POINTER_STRENGTH_RANGE: std::ops::RangeInclusive<f32> = 0.0..=200.0;
+
+/// Timings of the last frames, for the panel.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameTimes {
+    pub frame_ms: f32,
+    /// CPU time to record the simulation's passes.
+    pub record_ms: f32,
+    /// GPU time of one sub-step, per stage, where timestamps exist.
+    pub stages: Option<[f32; STAGES.len()]>,
+    pub report: StepReport,
+}
+
+pub struct SphHook {
+    device: Option<wgpu::Device>,
+    queue: Option<wgpu::Queue>,
+    renderer: Option<FluidRenderer>,
+    fluid: Option<Fluid>,
+    level: Option<Level>,
+    colliders: Vec<onde_sph::Collider>,
+    pub controls: Controls,
+    /// Parameters as the panel edits them; applied at the next update.
+    edited: Option<FluidParams>,
+    step_once: bool,
+    reset: bool,
+    pub times: FrameTimes,
+    pub error: Option<String>,
+}
+
+impl Default for SphHook {
+    fn default() -> Self {
+        Self::new(Controls::default())
+    }
+}
+
+impl SphHook {
+    pub fn new(controls: Controls) -> Self {
+        Self {
+            device: None,
+            queue: None,
+            renderer: None,
+            fluid: None,
+            level: None,
+            colliders: Vec::new(),
+            controls,
+            edited: None,
+            step_once: false,
+            reset: false,
+            times: FrameTimes::default(),
+            error: None,
+        }
+    }
+
+    pub fn fluid(&self) -> Option<&Fluid> {
+        self.fluid.as_ref()
+    }
+
+    /// Builds the level's fluid with `params` (the level's own if `None`).
+    fn build(&mut self, params: Option<FluidParams>) -> Result<(), FluidError> {
+        let (Some(device), Some(queue), Some(level)) = (&self.device, &self.queue, &self.level)
+        else {
+            return Ok(());
+        };
+        let mut level = level.clone();
+        if let Some(p) = params {
+            level.fluid = p;
+        }
+        let scene = Scene::from_level(&level);
+        let (params, particles) = level_fluid(&level, &scene, self.controls.size);
+        let mut fluid = Fluid::new(device, queue, params, &particles)?;
+        fluid.set_colliders(&self.colliders)?;
+        self.fluid = Some(fluid);
+        Ok(())
+    }
+
+    /// Changes the parameters the way the panel does: live where the fluid
+    /// allows it, by a rebuild where the particles or grid depend on them
+    /// (spacing). A refused change leaves the running fluid as it was.
+    pub fn apply_params(&mut self, params: FluidParams) -> Result<(), FluidError> {
+        let Some(fluid) = &mut self.fluid else {
+            return Ok(());
+        };
+        match fluid.set_params(params) {
+            Err(FluidError::NeedsRebuild { .. }) => {
+                params.validate()?;
+                let previous = (self.fluid.take(), self.controls.size);
+                // an explicit spacing replaces a requested particle count
+                self.controls.size.particles = None;
+                if let Err(e) = self.build(Some(params)) {
+                    (self.fluid, self.controls.size) = previous;
+                    return Err(e);
+                }
+                Ok(())
+            }
+            other => other,
+        }
+    }
+
+    /// Steps the fluid by one frame of `dt` real seconds.
+    pub fn step(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &Scene,
+        dt: f32,
+        interaction: &InteractionState,
+    ) {
+        if let Some(p) = self.edited.take()
+            && let Err(e) = self.apply_params(p)
+        {
+            self.error = Some(e.to_string());
+        }
+        if self.reset {
+            self.reset = false;
+            let params = self.fluid.as_ref().map(|f| *f.params());
+            if let Err(e) = self.build(params) {
+                self.error = Some(e.to_string());
+            }
+        }
+        let Some(fluid) = &mut self.fluid else {
+            return;
+        };
+        fluid.fetch_timings();
+        self.times.stages = fluid.stage_timings();
+        self.colliders = scene.colliders();
+        if let Err(e) = fluid.set_colliders(&self.colliders) {
+            self.error = Some(e.to_string());
+        }
+        let pointer = pointer_force(&self.controls, interaction);
+        if let Err(e) = fluid.set_pointer(pointer) {
+            self.error = Some(e.to_string());
+        }
+        let running = !self.controls.paused || std::mem::take(&mut self.step_once);
+        if !running {
+            self.times.report = StepReport::default();
+            return;
+        }
+        let frame_dt = if self.controls.paused {
+            1.0 / 60.0
+        } else {
+            dt.clamp(0.0, MAX_FRAME_DT)
+        };
+        let t = Instant::now();
+        self.times.report = fluid.step(encoder, frame_dt);
+        self.times.record_ms = t.elapsed().as_secs_f32() * 1e3;
+    }
+}
+
+/// Push (left button) or pull (right button) along the pointer ray, in
+/// interaction mode, when no entity is being dragged.
+pub fn pointer_force(controls: &Controls, i: &InteractionState) -> Option<Pointer> {
+    if i.mode != Mode::Interaction || i.dragging.is_some() {
+        return None;
+    }
+    let sign = match (i.left_down, i.right_down) {
+        (true, false) => 1.0,
+        (false, true) => -1.0,
+        _ => return None,
+    };
+    let ray = i.pointer_ray?;
+    Some(Pointer {
+        origin: ray.origin,
+        direction: ray.dir,
+        radius: controls.pointer_radius,
+        strength: sign * controls.pointer_strength,
+    })
+}
+
+impl FluidHook for SphHook {
+    fn init(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, renderer: &Renderer) {
+        self.device = Some(device.clone());
+        self.queue = Some(queue.clone());
+        self.renderer = Some(FluidRenderer::new(
+            device,
+            renderer.camera_layout(),
+            renderer.color_format(),
+            renderer.depth_format(),
+            renderer.sample_count(),
+        ));
+    }
+
+    fn on_level_loaded(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        level: &Level,
+        scene: &Scene,
+    ) -> anyhow::Result<()> {
+        self.device = Some(device.clone());
+        self.queue = Some(queue.clone());
+        self.level = Some(level.clone());
+        self.colliders = scene.colliders();
+        self.fluid = None;
+        self.error = None;
+        self.build(None)?;
+        Ok(())
+    }
+
+    fn update(
+        &mut self,
+        _device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &Scene,
+        _camera: &Camera,
+        dt: f32,
+        interaction: &InteractionState,
+    ) {
+        self.times.frame_ms = dt * 1e3;
+        self.step(encoder, scene, dt, interaction);
+    }
+
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
+        let (Some(fluid), Some(renderer), Some(queue)) = (&self.fluid, &self.renderer, &self.queue)
+        else {
+            return;
+        };
+        let p = fluid.params();
+        renderer.set_style(
+            queue,
+            FluidStyle {
+                radius: 0.6 * p.particle_spacing,
+                mode: self.controls.color_mode as u32,
+                speed_scale: 3.0,
+                rest_density: p.rest_density,
+            },
+        );
+        renderer.draw(
+            pass,
+            ctx.camera_bind_group,
+            fluid.positions_buffer(),
+            fluid.velocities_buffer(),
+            fluid.len() as u32,
+        );
+    }
+
+    fn ui(&mut self, ctx: &egui::Context) {
+        crate::fluid_panel::panel(ctx, self);
+    }
+
+    fn status(&self) -> Option<String> {
+        let f = self.fluid.as_ref()?;
+        let r = self.times.report;
+        Some(format!(
+            "{} particles · {} sub-steps of {:.2} ms · t = {:.2} s",
+            f.len(),
+            r.substeps,
+            r.substep_dt * 1e3,
+            f.time()
+        ))
+    }
+}
+
+/// What the panel reads and writes, kept apart from egui for clarity.
+impl SphHook {
+    pub(crate) fn edit(&mut self, params: FluidParams) {
+        self.edited = Some(params);
+    }
+    pub(crate) fn request_step(&mut self) {
+        self.step_once = true;
+    }
+    pub(crate) fn request_reset(&mut self) {
+        self.reset = true;
+    }
+}

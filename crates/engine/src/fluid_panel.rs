@@ -1,0 +1,154 @@
+//! The tuning panel: counts and timings, the fluid's parameters live,
+//! pause / step / reset, colour mode, pointer, level selector. Every slider
+//! is bounded to values that keep the simulation stable.
+
+use onde_sph::STAGES;
+
+use crate::fluid_hook::{
+    GRAVITY_RANGE, POINTER_RADIUS_RANGE, POINTER_STRENGTH_RANGE, SPACING_RANGE, STIFFNESS_RANGE,
+    SUBSTEP_RANGE, SphHook, VISCOSITY_RANGE,
+};
+use crate::fluid_render::ColorMode;
+
+pub fn panel(ctx: &egui::Context, hook: &mut SphHook) {
+    egui::Window::new("Fluid")
+        .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-8.0, 8.0))
+        .default_width(260.0)
+        .resizable(false)
+        .collapsible(true)
+        .show(ctx, |ui| contents(ui, hook));
+}
+
+fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
+    if let Some(e) = &hook.error {
+        ui.colored_label(egui::Color32::from_rgb(255, 110, 100), e);
+    }
+    let Some(fluid) = hook.fluid() else {
+        ui.label("no fluid in this level");
+        return;
+    };
+    let mut params = *fluid.params();
+    let count = fluid.len();
+    let derived = *fluid.derived();
+    let t = hook.times;
+    let substeps = t.report.substeps.max(1) as f32;
+    let gpu_sim: Option<f32> = t.stages.map(|s| s.iter().sum::<f32>() * substeps);
+    ui.label(format!("{count} particles, h = {:.1} mm", derived.h * 1e3));
+    ui.label(format!(
+        "{:.0} fps, {:.1} ms per frame",
+        1e3 / t.frame_ms.max(1e-3),
+        t.frame_ms
+    ));
+    match gpu_sim {
+        Some(sim) => ui.label(format!(
+            "simulation {sim:.1} ms GPU + {:.1} ms CPU, rendering and rest {:.1} ms",
+            t.record_ms,
+            (t.frame_ms - sim - t.record_ms).max(0.0)
+        )),
+        None => ui.label(format!(
+            "simulation recorded in {:.1} ms CPU (no GPU timestamps here)",
+            t.record_ms
+        )),
+    };
+    ui.label(format!(
+        "{} sub-steps × {:.2} ms (bound {:.2} ms), simulated {:.2} s",
+        t.report.substeps,
+        t.report.substep_dt * 1e3,
+        derived.max_dt * 1e3,
+        fluid.time()
+    ));
+    if let Some(stages) = t.stages {
+        egui::CollapsingHeader::new("GPU time per stage (one sub-step)")
+            .default_open(false)
+            .show(ui, |ui| {
+                egui::Grid::new("stages").num_columns(2).show(ui, |ui| {
+                    for (name, ms) in STAGES.iter().zip(stages) {
+                        ui.label(*name);
+                        ui.label(format!("{ms:.3} ms"));
+                        ui.end_row();
+                    }
+                });
+            });
+    }
+    ui.separator();
+    ui.horizontal(|ui| {
+        let label = if hook.controls.paused {
+            "Resume"
+        } else {
+            "Pause"
+        };
+        if ui.button(label).clicked() {
+            hook.controls.paused = !hook.controls.paused;
+        }
+        if ui
+            .add_enabled(hook.controls.paused, egui::Button::new("Step"))
+            .clicked()
+        {
+            hook.request_step();
+        }
+        if ui.button("Reset").clicked() {
+            hook.request_reset();
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("colour");
+        for mode in ColorMode::ALL {
+            ui.radio_value(&mut hook.controls.color_mode, mode, mode.label());
+        }
+    });
+    ui.separator();
+    let mut changed = false;
+    changed |= ui
+        .add(
+            egui::Slider::new(&mut params.stiffness, STIFFNESS_RANGE)
+                .logarithmic(true)
+                .text("k (m²/s²)"),
+        )
+        .changed();
+    changed |= ui
+        .add(egui::Slider::new(&mut params.viscosity, VISCOSITY_RANGE).text("η (Pa·s)"))
+        .changed();
+    changed |= ui
+        .add(egui::Slider::new(&mut params.max_substeps, SUBSTEP_RANGE).text("max sub-steps"))
+        .changed();
+    changed |= ui
+        .add(egui::Slider::new(&mut params.gravity.y, GRAVITY_RANGE).text("gravity y (m/s²)"))
+        .changed();
+    changed |= ui
+        .add(egui::Slider::new(&mut params.restitution, 0.0..=1.0).text("restitution"))
+        .changed();
+    changed |= ui
+        .add(egui::Slider::new(&mut params.friction, 0.0..=1.0).text("friction"))
+        .changed();
+    // spacing rebuilds the fluid: only when the slider is let go
+    let id = egui::Id::unique("onde fluid spacing");
+    let mut spacing: f32 = ui.data_mut(|d| *d.get_temp_mut_or(id, params.particle_spacing));
+    let response = ui.add(
+        egui::Slider::new(&mut spacing, SPACING_RANGE)
+            .text("spacing (m), rebuilds")
+            .fixed_decimals(3),
+    );
+    ui.data_mut(|d| d.insert_temp(id, spacing));
+    if (response.drag_stopped() || (response.changed() && !response.dragged()))
+        && spacing != params.particle_spacing
+    {
+        params.particle_spacing = spacing;
+        changed = true;
+    }
+    if !response.dragged() && !response.has_focus() && !changed {
+        ui.data_mut(|d| d.insert_temp(id, params.particle_spacing));
+    }
+    if changed {
+        hook.edit(params);
+    }
+    ui.separator();
+    ui.label("pointer (interaction mode: left pushes, right pulls)");
+    ui.add(
+        egui::Slider::new(&mut hook.controls.pointer_radius, POINTER_RADIUS_RANGE)
+            .text("radius (m)"),
+    );
+    ui.add(
+        egui::Slider::new(&mut hook.controls.pointer_strength, POINTER_STRENGTH_RANGE)
+            .text("strength (m/s²)"),
+    );
+}

@@ -1,0 +1,105 @@
+//! Where the fluid plugs in: a [`FluidHook`] is told when a level loads,
+//! steps once a frame, draws inside the main pass and adds UI panels. The
+//! engine runs alone with [`NoFluid`].
+
+use glam::Vec2;
+
+use crate::camera::{Camera, Ray};
+use crate::level::Level;
+use crate::render::{FrameContext, Renderer};
+use crate::scene::{EntityId, Scene};
+
+/// Movement: look and walk, no interaction. Interaction: camera frozen,
+/// cursor free, click to pick and drag.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Mode {
+    #[default]
+    Movement,
+    Interaction,
+}
+
+impl Mode {
+    pub fn toggled(self) -> Self {
+        match self {
+            Mode::Movement => Mode::Interaction,
+            Mode::Interaction => Mode::Movement,
+        }
+    }
+    pub fn label(self) -> &'static str {
+        match self {
+            Mode::Movement => "movement",
+            Mode::Interaction => "interaction",
+        }
+    }
+}
+
+/// The pointer as the fluid may want it (push/pull under the cursor).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct InteractionState {
+    pub mode: Mode,
+    /// Cursor in pixels from the top left, when inside the window.
+    pub cursor: Option<Vec2>,
+    /// The ray under the cursor (interaction mode) or along the view
+    /// (movement mode).
+    pub pointer_ray: Option<Ray>,
+    pub left_down: bool,
+    pub right_down: bool,
+    /// The entity being dragged.
+    pub dragging: Option<EntityId>,
+}
+
+/// Per-frame simulation and drawing beside the engine (the fluid).
+/// Every method has a no-op default.
+#[allow(unused_variables)]
+pub trait FluidHook {
+    /// Once, when the renderer exists: build pipelines here
+    /// (`renderer.camera_layout()`, `color_format()`, `sample_count()`,
+    /// [`crate::render::DEPTH_FORMAT`]).
+    fn init(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, renderer: &Renderer) {}
+
+    /// A level was (re)loaded: rebuild the fluid from `level.fluid_params()`
+    /// and `level.particles()`, colliders from `scene.colliders()`. An error
+    /// is shown on screen; the level still runs.
+    fn on_level_loaded(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        level: &Level,
+        scene: &Scene,
+    ) -> anyhow::Result<()> {
+        Ok(())
+    }
+
+    /// Once a frame, before rendering. `scene.colliders()` carries this
+    /// frame's collider motion; work may be recorded into `encoder`, which
+    /// is submitted with the frame.
+    #[allow(clippy::too_many_arguments)]
+    fn update(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &Scene,
+        camera: &Camera,
+        dt: f32,
+        interaction: &InteractionState,
+    ) {
+    }
+
+    /// Inside the main pass, after the entities (MSAA, depth-tested).
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
+
+    /// Extra egui panels (windowed runs only).
+    fn ui(&mut self, ctx: &egui::Context) {}
+
+    /// A line for the on-screen overlay, e.g. "4 800 particles, 2.1 ms".
+    fn status(&self) -> Option<String> {
+        None
+    }
+}
+
+/// No fluid: the engine alone.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoFluid;
+
+impl FluidHook for NoFluid {}

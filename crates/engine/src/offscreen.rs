@@ -1,0 +1,176 @@
+//! Rendering without a window: into a texture, read back as an image.
+
+use std::path::Path;
+
+use anyhow::Context as _;
+
+use crate::game::Game;
+use crate::hook::FluidHook;
+use crate::level::load_level;
+use crate::render::Renderer;
+
+/// Colour format of offscreen targets (sRGB: PNG bytes as they are).
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// A colour texture to render into and read back.
+pub struct Offscreen {
+    pub texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+    pub size: (u32, u32),
+    readback: wgpu::Buffer,
+    padded_row: u32,
+}
+
+impl Offscreen {
+    /// Any size works (rows are padded to 256 bytes for the copy); widths
+    /// that are multiples of 64 need no padding.
+    pub fn new(device: &wgpu::Device, size: (u32, u32)) -> Self {
+        let size = (size.0.max(1), size.1.max(1));
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("offscreen::colour"),
+            size: wgpu::Extent3d {
+                width: size.0,
+                height: size.1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: OFFSCREEN_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("offscreen::colour view"),
+            ..Default::default()
+        });
+        let padded_row = (size.0 * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("offscreen::readback"),
+            size: padded_row as u64 * size.1 as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Self {
+            texture,
+            view,
+            size,
+            readback,
+            padded_row,
+        }
+    }
+
+    /// Records the copy of the texture into the read-back buffer.
+    pub fn copy_out(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.copy_texture_to_buffer(
+            self.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row),
+                    rows_per_image: Some(self.size.1),
+                },
+            },
+            wgpu::Extent3d {
+                width: self.size.0,
+                height: self.size.1,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+
+    /// Waits for the copy recorded by [`Offscreen::copy_out`] (submitted)
+    /// and returns the pixels, sRGB-encoded RGBA.
+    pub fn read(&self, device: &wgpu::Device) -> anyhow::Result<image::RgbaImage> {
+        let slice = self.readback.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .context("waiting for the GPU")?;
+        rx.recv().context("read-back channel closed")??;
+        let (w, h) = self.size;
+        let mut pixels = Vec::with_capacity((w * h * 4) as usize);
+        {
+            let data = slice
+                .get_mapped_range()
+                .context("mapping the read-back buffer")?;
+            for row in data.chunks_exact(self.padded_row as usize) {
+                pixels.extend_from_slice(&row[..(w * 4) as usize]);
+            }
+        }
+        self.readback.unmap();
+        image::RgbaImage::from_raw(w, h, pixels).context("image size mismatch")
+    }
+}
+
+/// Renders `frames` frames of `game` at 1/60 s each into a `size` texture
+/// and returns the last one.
+pub fn render_game(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    renderer: &mut Renderer,
+    game: &mut Game,
+    frames: u32,
+    size: (u32, u32),
+) -> anyhow::Result<image::RgbaImage> {
+    let target = Offscreen::new(device, size);
+    let dt = 1.0 / 60.0;
+    for frame in 0..frames.max(1) {
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("offscreen::frame"),
+        });
+        game.update(device, queue, &mut encoder, dt);
+        game.render(renderer, &mut encoder, &target.view, target.size);
+        if frame + 1 == frames.max(1) {
+            target.copy_out(&mut encoder);
+        }
+        queue.submit([encoder.finish()]);
+        game.end_frame();
+    }
+    target.read(device)
+}
+
+/// `onde --level L --frames N --screenshot out.png`: opens a headless
+/// device, runs the level `frames` frames with `hook` and writes the last
+/// frame as a PNG.
+pub fn render_to_png(
+    level_path: &Path,
+    frames: u32,
+    out: &Path,
+    size: (u32, u32),
+    hook: Box<dyn FluidHook>,
+) -> anyhow::Result<()> {
+    let level = load_level(level_path)?;
+    let gpu = onde_sph::device::headless()?;
+    log::info!("offscreen on {}", gpu.describe());
+    gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| {
+        log::error!("wgpu: {e}");
+    }));
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT);
+    let mut game = Game::new(level, level_path.to_path_buf(), hook);
+    game.hook.init(&gpu.device, &gpu.queue, &renderer);
+    game.level_loaded(&gpu.device, &gpu.queue);
+    if let Some(e) = &game.hook_error {
+        anyhow::bail!("fluid: {e}");
+    }
+    let image = render_game(
+        &gpu.device,
+        &gpu.queue,
+        &mut renderer,
+        &mut game,
+        frames,
+        size,
+    )?;
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    image
+        .save(out)
+        .with_context(|| format!("writing {}", out.display()))?;
+    Ok(())
+}

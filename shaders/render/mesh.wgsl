@@ -1,0 +1,96 @@
+// render::mesh — lit entities: a directional sun, hemispheric ambient,
+// Blinn-Phong specular, distance fog; a highlighted entity is brighter with
+// a rim. Output is linear; the sRGB target encodes it.
+
+struct Camera {
+    view: mat4x4<f32>,
+    proj: mat4x4<f32>,
+    view_proj: mat4x4<f32>,
+    inv_view_proj: mat4x4<f32>,
+    // xyz: eye (m), w: time (s)
+    position: vec4<f32>,
+    // width, height, 1/width, 1/height (px)
+    viewport: vec4<f32>,
+    // xyz: unit vector towards the sun, w: fog density (1/m)
+    sun_dir: vec4<f32>,
+    // rgb: sun radiance, w: ambient strength
+    sun_color: vec4<f32>,
+}
+
+struct Object {
+    model: mat4x4<f32>,
+    // inverse transpose of the model matrix
+    normal: mat4x4<f32>,
+    // rgb: linear albedo, a: 1 when highlighted
+    color: vec4<f32>,
+    // x: specular strength, y: shininess, z: checker cell size (m, 0 = none)
+    params: vec4<f32>,
+}
+
+@group(0) @binding(0) var<uniform> camera: Camera;
+@group(1) @binding(0) var<uniform> object: Object;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) expand: vec3<f32>,
+}
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+}
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    let world = object.model * vec4<f32>(v.position, 1.0);
+    var out: VertexOut;
+    out.clip = camera.view_proj * world;
+    out.world = world.xyz;
+    out.normal = (object.normal * vec4<f32>(v.normal, 0.0)).xyz;
+    return out;
+}
+
+const SKY_AMBIENT: vec3<f32> = vec3<f32>(0.55, 0.68, 0.90);
+const GROUND_AMBIENT: vec3<f32> = vec3<f32>(0.30, 0.27, 0.24);
+const FOG_COLOR: vec3<f32> = vec3<f32>(0.62, 0.72, 0.86);
+
+fn checker(p: vec3<f32>, cell: f32) -> f32 {
+    let c = floor(p.xz / cell);
+    let odd = (i32(c.x) + i32(c.y)) & 1;
+    return select(1.0, 0.82, odd == 1);
+}
+
+@fragment
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    var n = normalize(in.normal);
+    if !front {
+        n = -n;
+    }
+    let l = normalize(camera.sun_dir.xyz);
+    let to_eye = camera.position.xyz - in.world;
+    let dist = length(to_eye);
+    let v = to_eye / max(dist, 1e-4);
+    let h = normalize(l + v);
+
+    var albedo = object.color.rgb;
+    if object.params.z > 0.0 {
+        albedo = albedo * checker(in.world, object.params.z);
+    }
+    let highlight = object.color.a;
+
+    let diffuse = max(dot(n, l), 0.0);
+    let spec = pow(max(dot(n, h), 0.0), object.params.y) * object.params.x * step(0.0, dot(n, l));
+    let ambient = mix(GROUND_AMBIENT, SKY_AMBIENT, n.y * 0.5 + 0.5) * camera.sun_color.w;
+    var color = albedo * (ambient + camera.sun_color.rgb * diffuse) + camera.sun_color.rgb * spec;
+
+    if highlight > 0.0 {
+        let rim = pow(1.0 - max(dot(n, v), 0.0), 2.0);
+        color = color * 1.3 + vec3<f32>(0.10, 0.08, 0.02) + vec3<f32>(1.0, 0.75, 0.25) * rim * 0.8;
+    }
+
+    let fog = 1.0 - exp(-dist * camera.sun_dir.w);
+    color = mix(color, FOG_COLOR, clamp(fog, 0.0, 1.0));
+    return vec4<f32>(color, 1.0);
+}

@@ -1,0 +1,364 @@
+//! The fluid inside the game, without a window: every shipped level runs,
+//! colliders and the pointer move the fluid, the panel's values stay
+//! stable, headless runs export and report what they simulated.
+
+mod common;
+
+use std::path::Path;
+
+use common::gpu;
+use glam::Vec3;
+use onde_engine::fluid_hook::{
+    Controls, GRAVITY_RANGE, SPACING_RANGE, STIFFNESS_RANGE, SUBSTEP_RANGE, SphHook,
+    VISCOSITY_RANGE,
+};
+use onde_engine::level::parse_level;
+use onde_engine::sim::{HeadlessOptions, SizeOptions, build_fluid, run_headless};
+use onde_engine::{FluidHook, InteractionState, Level, Scene, available_levels, load_level};
+use onde_sph::export::{Summary, read_ply};
+use onde_sph::{Fluid, ParticleState, Pointer};
+
+fn assert_sane(level: &Level, ps: &[ParticleState]) {
+    let c = level.container;
+    for (i, p) in ps.iter().enumerate() {
+        assert!(
+            p.position.is_finite() && p.velocity.is_finite(),
+            "{}: particle {i} NaN",
+            level.name
+        );
+        assert!(
+            p.position.cmpge(c.min).all() && p.position.cmple(c.max).all(),
+            "{}: particle {i} escaped to {}",
+            level.name,
+            p.position
+        );
+    }
+}
+
+fn frames(fluid: &mut Fluid, n: u32) {
+    let g = gpu();
+    for _ in 0..n {
+        let mut enc = g.device.create_command_encoder(&Default::default());
+        fluid.step(&mut enc, 1.0 / 60.0);
+        g.queue.submit([enc.finish()]);
+    }
+}
+
+#[test]
+fn every_shipped_level_runs_headless() {
+    let g = gpu();
+    let levels = available_levels();
+    assert!(levels.len() >= 3, "levels: {levels:?}");
+    for (name, path) in levels {
+        let level = load_level(&path).unwrap();
+        let scene = Scene::from_level(&level);
+        let size = SizeOptions {
+            particles: Some(1500),
+        };
+        let mut fluid = build_fluid(&g.device, &g.queue, &level, &scene, size).unwrap();
+        let opts = HeadlessOptions {
+            frames: 200,
+            frame_dt: 1.0 / 60.0,
+            ..Default::default()
+        };
+        let summary = run_headless(&g.device, &g.queue, &mut fluid, &opts, |_| {}).unwrap();
+        assert_eq!(summary.frames, 200);
+        assert!(
+            summary.simulated > 0.5,
+            "{name}: only {} s simulated",
+            summary.simulated
+        );
+        let ps = fluid.read_particles().unwrap();
+        assert_eq!(ps.len(), summary.particles);
+        assert_sane(&level, &ps);
+        // the max includes lone splash droplets (ρ far below ρ0), so judge the mean
+        assert!(
+            summary.mean_density_error < 0.05,
+            "{name}: mean density error {}",
+            summary.mean_density_error
+        );
+        eprintln!("{name}: {summary}");
+    }
+}
+
+const TANK: &str = r#"(
+    name: "test tank",
+    container: (min: (0.0, 0.0, 0.0), max: (1.2, 0.6, 0.4)),
+    fluid: (particle_spacing: 0.04, viscosity: 0.5, stiffness: 400.0),
+    fluid_blocks: [(min: (0.0, 0.0, 0.0), max: (1.2, 0.2, 0.4))],
+    camera: (position: (0.6, 1.0, 1.5), yaw_deg: 0.0, pitch_deg: -30.0),
+    entities: [
+        (name: "paddle", mesh: Box(half_extents: (0.03, 0.15, 0.15)), position: (0.3, 0.15, 0.2),
+         color: (0.8, 0.3, 0.2), collider: true, movable: true),
+    ],
+)"#;
+
+fn tank() -> Level {
+    parse_level(TANK, Path::new("test_tank.ron")).unwrap()
+}
+
+/// Mean x velocity of particles in a slab ahead of the paddle, after the
+/// paddle moved (or not) at `speed` for 30 frames.
+fn flow_ahead_of_paddle(speed: f32) -> f32 {
+    let g = gpu();
+    let level = tank();
+    let mut scene = Scene::from_level(&level);
+    let mut hook = SphHook::new(Controls::default());
+    hook.on_level_loaded(&g.device, &g.queue, &level, &scene)
+        .unwrap();
+    let id = scene.find("paddle").unwrap();
+    let dt = 1.0 / 60.0;
+    let interaction = InteractionState::default();
+    let mut step = |scene: &mut Scene, hook: &mut SphHook| {
+        scene.update_motion(dt);
+        let mut enc = g.device.create_command_encoder(&Default::default());
+        hook.step(&mut enc, scene, dt, &interaction);
+        g.queue.submit([enc.finish()]);
+        scene.commit_motion();
+    };
+    for _ in 0..30 {
+        step(&mut scene, &mut hook); // settle
+    }
+    for _ in 0..30 {
+        let p = scene.get(id).unwrap().position + Vec3::X * speed * dt;
+        scene.set_position(id, p);
+        step(&mut scene, &mut hook);
+    }
+    let x = scene.get(id).unwrap().position.x;
+    let ps = hook.fluid().unwrap().read_particles().unwrap();
+    assert_sane(&level, &ps);
+    let ahead: Vec<&ParticleState> = ps
+        .iter()
+        .filter(|p| p.position.x > x + 0.03 && p.position.x < x + 0.2)
+        .collect();
+    assert!(ahead.len() > 20);
+    ahead.iter().map(|p| p.velocity.x).sum::<f32>() / ahead.len() as f32
+}
+
+#[test]
+fn dragging_a_collider_through_still_fluid_moves_it() {
+    let still = flow_ahead_of_paddle(0.0);
+    let dragged = flow_ahead_of_paddle(0.6);
+    eprintln!("flow ahead of the paddle: still {still:.3} m/s, dragged {dragged:.3} m/s");
+    assert!(still.abs() < 0.05, "still paddle, fluid moving at {still}");
+    assert!(
+        dragged > 0.1,
+        "dragged paddle moved the fluid at only {dragged} m/s"
+    );
+}
+
+/// Mean distance from the vertical axis through the block's centre of the
+/// particles that started within `radius` of it, after 20 frames.
+fn radial_spread(strength: f32) -> (f32, f32) {
+    let g = gpu();
+    let level = tank();
+    let scene = Scene::from_level(&Level {
+        entities: vec![],
+        ..level.clone()
+    });
+    let mut fluid =
+        build_fluid(&g.device, &g.queue, &level, &scene, SizeOptions::default()).unwrap();
+    frames(&mut fluid, 20);
+    let axis = Vec3::new(0.8, 0.0, 0.2);
+    let radial = |p: Vec3| ((p - axis) * Vec3::new(1.0, 0.0, 1.0)).length();
+    let radius = 0.12;
+    let before = fluid.read_particles().unwrap();
+    let tracked: Vec<usize> = (0..before.len())
+        .filter(|&i| radial(before[i].position) < radius)
+        .collect();
+    let mean = |ps: &[ParticleState]| {
+        tracked.iter().map(|&i| radial(ps[i].position)).sum::<f32>() / tracked.len() as f32
+    };
+    fluid
+        .set_pointer(Some(Pointer {
+            origin: axis + Vec3::Y,
+            direction: -Vec3::Y,
+            radius,
+            strength,
+        }))
+        .unwrap();
+    frames(&mut fluid, 20);
+    let after = fluid.read_particles().unwrap();
+    assert_sane(&level, &after);
+    (mean(&before), mean(&after))
+}
+
+#[test]
+fn push_moves_fluid_away_from_the_ray_and_pull_towards_it() {
+    let (b, a) = radial_spread(60.0);
+    assert!(a > b + 0.01, "push: mean distance {b} -> {a}");
+    let (b, a) = radial_spread(-60.0);
+    assert!(a < b - 0.005, "pull: mean distance {b} -> {a}");
+}
+
+#[test]
+fn panel_extremes_keep_the_fluid_stable() {
+    let g = gpu();
+    let level = load_level(onde_engine::resolve_level("dam_break").unwrap()).unwrap();
+    let scene = Scene::from_level(&level);
+    let controls = Controls {
+        size: SizeOptions {
+            particles: Some(1200),
+        },
+        ..Controls::default()
+    };
+    let mut hook = SphHook::new(controls);
+    hook.on_level_loaded(&g.device, &g.queue, &level, &scene)
+        .unwrap();
+    let base = *hook.fluid().unwrap().params();
+    let corners = [
+        (
+            *STIFFNESS_RANGE.end(),
+            *VISCOSITY_RANGE.start(),
+            *SUBSTEP_RANGE.start(),
+            -9.81,
+        ),
+        (
+            *STIFFNESS_RANGE.start(),
+            *VISCOSITY_RANGE.end(),
+            *SUBSTEP_RANGE.end(),
+            -9.81,
+        ),
+        (
+            *STIFFNESS_RANGE.start(),
+            *VISCOSITY_RANGE.start(),
+            *SUBSTEP_RANGE.start(),
+            *GRAVITY_RANGE.start(),
+        ),
+        (
+            *STIFFNESS_RANGE.end(),
+            *VISCOSITY_RANGE.end(),
+            *SUBSTEP_RANGE.end(),
+            *GRAVITY_RANGE.end(),
+        ),
+    ];
+    let interaction = InteractionState::default();
+    let run = |hook: &mut SphHook, n: u32| {
+        for _ in 0..n {
+            let mut enc = g.device.create_command_encoder(&Default::default());
+            hook.step(&mut enc, &scene, 1.0 / 30.0, &interaction);
+            g.queue.submit([enc.finish()]);
+        }
+        let ps = hook.fluid().unwrap().read_particles().unwrap();
+        assert_sane(&level, &ps);
+        ps.len()
+    };
+    for (k, eta, substeps, gy) in corners {
+        let p = onde_sph::FluidParams {
+            stiffness: k,
+            viscosity: eta,
+            max_substeps: substeps,
+            gravity: Vec3::new(0.0, gy, 0.0),
+            ..base
+        };
+        hook.apply_params(p).unwrap();
+        assert_eq!(*hook.fluid().unwrap().params(), p);
+        run(&mut hook, 40);
+    }
+    // spacing rebuilds the fluid, with the new particle count
+    let before = run(&mut hook, 1);
+    let coarse = onde_sph::FluidParams {
+        particle_spacing: *SPACING_RANGE.end(),
+        ..base
+    };
+    hook.apply_params(coarse).unwrap();
+    let after = run(&mut hook, 40);
+    assert!(
+        after < before,
+        "coarser spacing kept {after} of {before} particles"
+    );
+    assert_eq!(
+        hook.fluid().unwrap().params().particle_spacing,
+        *SPACING_RANGE.end()
+    );
+    // a refused value changes nothing
+    let bad = onde_sph::FluidParams {
+        stiffness: -1.0,
+        ..coarse
+    };
+    assert!(hook.apply_params(bad).is_err());
+    assert_eq!(hook.fluid().unwrap().params().stiffness, coarse.stiffness);
+}
+
+#[test]
+fn headless_stats_and_exports_agree_with_the_particles() {
+    let g = gpu();
+    let level = tank();
+    let scene = Scene::from_level(&level);
+    let mut fluid =
+        build_fluid(&g.device, &g.queue, &level, &scene, SizeOptions::default()).unwrap();
+    let dir = std::env::temp_dir().join(format!("onde-headless-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let stats = dir.join("stats.jsonl");
+    std::fs::create_dir_all(&dir).unwrap();
+    let opts = HeadlessOptions {
+        frames: 20,
+        frame_dt: 1.0 / 60.0,
+        export_dir: Some(dir.join("ply")),
+        export_every: 10,
+        stats: Some(stats.clone()),
+        size: SizeOptions::default(),
+    };
+    let summary = run_headless(&g.device, &g.queue, &mut fluid, &opts, |_| {}).unwrap();
+    assert_eq!(summary.exported, 2);
+    let text = std::fs::read_to_string(&stats).unwrap();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 20);
+    for (i, l) in lines.iter().enumerate() {
+        assert_eq!(l["frame"].as_u64().unwrap(), i as u64 + 1);
+        assert_eq!(l["particles"].as_u64().unwrap() as usize, fluid.len());
+        for key in [
+            "time",
+            "mean_density_error",
+            "max_density_error",
+            "max_speed",
+            "kinetic_energy",
+            "ms_per_step",
+        ] {
+            assert!(l[key].as_f64().unwrap().is_finite(), "{key}");
+        }
+    }
+    let last = &lines[19];
+    let ps = fluid.read_particles().unwrap();
+    let s = Summary::of(&ps, fluid.derived().mass, 1000.0);
+    assert!((last["time"].as_f64().unwrap() - fluid.time()).abs() < 1e-5);
+    assert!((last["max_speed"].as_f64().unwrap() - s.max_speed).abs() < 1e-4);
+    assert!(
+        (last["kinetic_energy"].as_f64().unwrap() - s.kinetic_energy).abs()
+            < 1e-4 * s.kinetic_energy.max(1e-9)
+    );
+    let (exported, time) = read_ply(std::io::BufReader::new(
+        std::fs::File::open(dir.join("ply/frame_000020.ply")).unwrap(),
+    ))
+    .unwrap();
+    assert_eq!(exported.len(), ps.len());
+    assert!((time - fluid.time()).abs() < 1e-6);
+    assert_eq!(exported[7].position, ps[7].position);
+    assert!(dir.join("ply/frame_000010.ply").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn unwritable_export_folder_fails_before_anything_is_written() {
+    let g = gpu();
+    let level = tank();
+    let scene = Scene::from_level(&level);
+    let mut fluid =
+        build_fluid(&g.device, &g.queue, &level, &scene, SizeOptions::default()).unwrap();
+    let stats = std::env::temp_dir().join(format!("onde-stats-{}.jsonl", std::process::id()));
+    let opts = HeadlessOptions {
+        frames: 5,
+        frame_dt: 1.0 / 60.0,
+        export_dir: Some("/proc/onde-cannot-write-here".into()),
+        export_every: 1,
+        stats: Some(stats.clone()),
+        size: SizeOptions::default(),
+    };
+    let err = run_headless(&g.device, &g.queue, &mut fluid, &opts, |_| {}).unwrap_err();
+    assert!(err.to_string().contains("export folder"), "{err}");
+    assert!(!stats.exists() && !stats.with_extension("jsonl.part").exists());
+    assert_eq!(fluid.time(), 0.0, "the fluid ran anyway");
+}
