@@ -32,9 +32,11 @@ fn view_puts_forward_on_minus_z() {
 
 #[test]
 fn yaw_zero_looks_down_minus_z_and_ninety_along_plus_x() {
-    let mut c = Camera::default();
-    c.pitch = 0.0;
-    c.yaw = 0.0;
+    let mut c = Camera {
+        pitch: 0.0,
+        yaw: 0.0,
+        ..Default::default()
+    };
     assert!(close(c.forward(), -Vec3::Z, 1e-6));
     assert!(close(c.right(), Vec3::X, 1e-6));
     c.yaw = 90f32.to_radians();
@@ -138,12 +140,14 @@ fn mouse_look_is_a_displacement_and_pitch_is_clamped() {
         "pitch {} clamped down",
         c.pitch
     );
-    assert!(MAX_PITCH < std::f32::consts::FRAC_PI_2);
+    const { assert!(MAX_PITCH < std::f32::consts::FRAC_PI_2) };
     // the view never degenerates at the clamp
     assert!(c.view().is_finite());
     // looking right turns towards +X from yaw 0
-    let mut c = Camera::default();
-    c.yaw = 0.0;
+    let mut c = Camera {
+        yaw: 0.0,
+        ..Default::default()
+    };
     c.update(
         &InputState {
             look: Vec2::new(200.0, 0.0),

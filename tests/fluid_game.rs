@@ -109,7 +109,7 @@ fn flow_ahead_of_paddle(speed: f32) -> f32 {
     let id = scene.find("paddle").unwrap();
     let dt = 1.0 / 60.0;
     let interaction = InteractionState::default();
-    let mut step = |scene: &mut Scene, hook: &mut SphHook| {
+    let step = |scene: &mut Scene, hook: &mut SphHook| {
         scene.update_motion(dt);
         let mut enc = g.device.create_command_encoder(&Default::default());
         hook.step(&mut enc, scene, dt, &interaction);

@@ -34,9 +34,9 @@ struct VertexOut {
 
 fn ramp(t: f32) -> vec3<f32> {
     // deep water -> bright water -> foam
-    let deep = vec3<f32>(0.015, 0.12, 0.38);
-    let mid = vec3<f32>(0.10, 0.45, 0.80);
-    let foam = vec3<f32>(0.85, 0.95, 1.0);
+    let deep = vec3<f32>(0.02, 0.16, 0.42);
+    let mid = vec3<f32>(0.08, 0.38, 0.72);
+    let foam = vec3<f32>(0.80, 0.92, 1.0);
     let x = clamp(t, 0.0, 1.0);
     if x < 0.5 {
         return mix(deep, mid, x * 2.0);
@@ -93,8 +93,11 @@ fn fs_main(in: VertexOut) -> FragmentOut {
     if d2 > 1.0 {
         discard;
     }
-    let n = vec3<f32>(in.uv, sqrt(1.0 - d2));            // view-space normal
-    let surface = in.center_view + n * style.radius;
+    let n_true = vec3<f32>(in.uv, sqrt(1.0 - d2));       // view-space normal
+    let surface = in.center_view + n_true * style.radius;
+    // overlapping spheres should read as one surface, not as balls: shade
+    // with a flattened normal, keep the true one for depth
+    let n = normalize(vec3<f32>(in.uv * 0.55, 1.0));
     let clip = camera.proj * vec4<f32>(surface, 1.0);
 
     let l = normalize((camera.view * vec4<f32>(camera.sun_dir.xyz, 0.0)).xyz);
@@ -102,8 +105,8 @@ fn fs_main(in: VertexOut) -> FragmentOut {
     let h = normalize(l + v);
     let ambient = camera.sun_color.w;
     let diffuse = ambient + (1.0 - ambient) * max(dot(n, l), 0.0);
-    let specular = pow(max(dot(n, h), 0.0), 80.0) * 0.9 * camera.sun_color.rgb;
-    let fresnel = pow(1.0 - max(dot(n, v), 0.0), 3.0);
+    let specular = pow(max(dot(n, h), 0.0), 120.0) * 0.7 * camera.sun_color.rgb;
+    let fresnel = pow(1.0 - max(dot(n_true, v), 0.0), 4.0);
     let sky = vec3<f32>(0.55, 0.72, 0.9);
     var color = in.color * diffuse * max(camera.sun_color.rgb, vec3<f32>(0.6));
     color = mix(color, sky, 0.45 * fresnel) + vec3<f32>(specular);

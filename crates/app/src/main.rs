@@ -2,7 +2,8 @@
 //! level to a PNG without a window.
 //!
 //! ```text
-//! onde [--level NAME|PATH] [--frames N --screenshot FILE] [--width W --height H]
+//! onde [--level NAME|PATH] [--particles N] [--frames N --screenshot FILE] [--width W --height H]
+//! onde --headless --level NAME --frames N [--export-dir DIR --export-every K] [--stats FILE]
 //! ```
 
 use std::path::PathBuf;
@@ -10,7 +11,9 @@ use std::process::ExitCode;
 
 use anyhow::Context as _;
 use clap::Parser;
-use onde_engine::{AppOptions, DEFAULT_LEVEL, NoFluid, resolve_level};
+use onde_engine::fluid_hook::{Controls, SphHook};
+use onde_engine::sim::{HeadlessOptions, SizeOptions, build_fluid, run_headless};
+use onde_engine::{AppOptions, DEFAULT_LEVEL, Scene, load_level, resolve_level};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -23,7 +26,7 @@ struct Cli {
     #[arg(long, short, default_value = DEFAULT_LEVEL)]
     level: String,
     /// Render this many frames offscreen (1/60 s each) and write the last with --screenshot.
-    #[arg(long, requires = "screenshot")]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     frames: Option<u32>,
     /// Write a PNG of the level without opening a window.
     #[arg(long)]
@@ -40,6 +43,21 @@ struct Cli {
     /// Quit after this many frames (windowed smoke tests).
     #[arg(long, hide = true)]
     exit_after: Option<u64>,
+    /// About this many particles (the spacing follows); default: the level's spacing.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16_000_000))]
+    particles: Option<u32>,
+    /// Run the simulation only, no window, at 1/60 s per frame (needs --frames).
+    #[arg(long, requires = "frames", conflicts_with = "screenshot")]
+    headless: bool,
+    /// With --headless: write a PLY file every --export-every frames into this folder.
+    #[arg(long, requires = "headless")]
+    export_dir: Option<PathBuf>,
+    /// With --export-dir: frames between exports.
+    #[arg(long, default_value_t = 1, requires = "export_dir", value_parser = clap::value_parser!(u32).range(1..))]
+    export_every: u32,
+    /// With --headless: JSON lines of statistics, one per frame.
+    #[arg(long, requires = "headless")]
+    stats: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -70,9 +88,21 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
         anyhow::bail!("--width and --height must be at least 1");
     }
     let size = (cli.width, cli.height);
+    let controls = Controls {
+        size: SizeOptions {
+            particles: cli.particles.map(|n| n as usize),
+        },
+        ..Controls::default()
+    };
+    if cli.headless {
+        return headless(&cli, &path, controls.size);
+    }
+    if cli.frames.is_some() && cli.screenshot.is_none() {
+        anyhow::bail!("--frames needs --screenshot (a PNG) or --headless");
+    }
     if let Some(out) = &cli.screenshot {
         let frames = cli.frames.unwrap_or(1);
-        onde_engine::render_to_png(&path, frames, out, size, Box::new(NoFluid))
+        onde_engine::render_to_png(&path, frames, out, size, Box::new(SphHook::new(controls)))
             .with_context(|| format!("rendering {} to {}", path.display(), out.display()))?;
         println!(
             "wrote {} ({}x{}, {frames} frames)",
@@ -86,7 +116,47 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
         size,
         vsync: !cli.no_vsync,
         exit_after_frames: cli.exit_after,
+        hook: Box::new(SphHook::new(controls)),
         ..AppOptions::new(path)
     };
     onde_engine::run(options)
+}
+
+/// `--headless`: the fluid alone, with a progress bar and a closing summary.
+fn headless(cli: &Cli, path: &std::path::Path, size: SizeOptions) -> anyhow::Result<()> {
+    let level = load_level(path)?;
+    let scene = Scene::from_level(&level);
+    let gpu = onde_sph::device::headless()?;
+    let mut fluid = build_fluid(&gpu.device, &gpu.queue, &level, &scene, size)
+        .with_context(|| format!("building the fluid of {}", path.display()))?;
+    let frames = cli.frames.unwrap_or(1);
+    eprintln!(
+        "{}: {} particles on {}",
+        level.name,
+        fluid.len(),
+        gpu.describe()
+    );
+    let bar = indicatif::ProgressBar::new(frames as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} frames, {msg} [{elapsed} < {eta}]",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let opts = HeadlessOptions {
+        frames,
+        frame_dt: 1.0 / 60.0,
+        export_dir: cli.export_dir.clone(),
+        export_every: cli.export_every,
+        stats: cli.stats.clone(),
+        size,
+    };
+    let result = run_headless(&gpu.device, &gpu.queue, &mut fluid, &opts, |f| {
+        bar.set_message(format!("t = {:.2} s", f.time));
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    let summary = result?;
+    println!("{summary}");
+    Ok(())
 }

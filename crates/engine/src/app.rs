@@ -575,6 +575,9 @@ impl App {
         gfx.window.pre_present_notify();
         gfx.queue.present(frame);
         game.end_frame();
+        if let Some(path) = game.hook.take_level_request() {
+            self.switch_level(path);
+        }
 
         self.frames += 1;
         if self.exit_after_frames.is_some_and(|n| self.frames >= n) {
@@ -605,10 +608,11 @@ impl ApplicationHandler for App {
             return;
         }
         match Gfx::new(event_loop, self.display.clone(), self.size, self.vsync) {
-            Ok(gfx) => {
+            Ok(mut gfx) => {
                 gfx.window
                     .set_title(&format!("Onde — {}", self.game.level.name));
                 self.game.hook.init(&gfx.device, &gfx.queue, &gfx.renderer);
+                gfx.renderer.show_fluid_blocks = !self.game.hook.draws_fluid();
                 self.game.level_loaded(&gfx.device, &gfx.queue);
                 if let Some(e) = self.game.hook_error.clone() {
                     self.message = Some((format!("fluid: {e}"), true, Instant::now()));

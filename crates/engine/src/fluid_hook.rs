@@ -76,6 +76,7 @@ pub struct SphHook {
     reset: bool,
     pub times: FrameTimes,
     pub error: Option<String>,
+    level_request: Option<std::path::PathBuf>,
 }
 
 impl Default for SphHook {
@@ -99,6 +100,7 @@ impl SphHook {
             reset: false,
             times: FrameTimes::default(),
             error: None,
+            level_request: None,
         }
     }
 
@@ -269,7 +271,7 @@ impl FluidHook for SphHook {
         renderer.set_style(
             queue,
             FluidStyle {
-                radius: 0.6 * p.particle_spacing,
+                radius: 0.8 * p.particle_spacing,
                 mode: self.controls.color_mode as u32,
                 speed_scale: 3.0,
                 rest_density: p.rest_density,
@@ -286,6 +288,14 @@ impl FluidHook for SphHook {
 
     fn ui(&mut self, ctx: &egui::Context) {
         crate::fluid_panel::panel(ctx, self);
+    }
+
+    fn draws_fluid(&self) -> bool {
+        true
+    }
+
+    fn take_level_request(&mut self) -> Option<std::path::PathBuf> {
+        self.level_request.take()
     }
 
     fn status(&self) -> Option<String> {
@@ -311,5 +321,11 @@ impl SphHook {
     }
     pub(crate) fn request_reset(&mut self) {
         self.reset = true;
+    }
+    pub(crate) fn request_level(&mut self, path: std::path::PathBuf) {
+        self.level_request = Some(path);
+    }
+    pub(crate) fn level_name(&self) -> Option<&str> {
+        self.level.as_ref().map(|l| l.name.as_str())
     }
 }

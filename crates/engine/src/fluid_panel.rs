@@ -20,6 +20,16 @@ pub fn panel(ctx: &egui::Context, hook: &mut SphHook) {
 }
 
 fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
+    let current = hook.level_name().unwrap_or("").to_string();
+    egui::ComboBox::from_label("level")
+        .selected_text(current)
+        .show_ui(ui, |ui| {
+            for (name, path) in crate::level::available_levels() {
+                if ui.selectable_label(false, name).clicked() {
+                    hook.request_level(path);
+                }
+            }
+        });
     if let Some(e) = &hook.error {
         ui.colored_label(egui::Color32::from_rgb(255, 110, 100), e);
     }

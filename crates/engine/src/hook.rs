@@ -96,6 +96,17 @@ pub trait FluidHook {
     fn status(&self) -> Option<String> {
         None
     }
+
+    /// Whether the hook draws the fluid itself (then the renderer stops
+    /// outlining the fluid blocks).
+    fn draws_fluid(&self) -> bool {
+        false
+    }
+
+    /// A level the hook's panel asked for; taken once.
+    fn take_level_request(&mut self) -> Option<std::path::PathBuf> {
+        None
+    }
 }
 
 /// No fluid: the engine alone.

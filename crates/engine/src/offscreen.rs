@@ -154,6 +154,7 @@ pub fn render_to_png(
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT);
     let mut game = Game::new(level, level_path.to_path_buf(), hook);
     game.hook.init(&gpu.device, &gpu.queue, &renderer);
+    renderer.show_fluid_blocks = !game.hook.draws_fluid();
     game.level_loaded(&gpu.device, &gpu.queue);
     if let Some(e) = &game.hook_error {
         anyhow::bail!("fluid: {e}");

@@ -66,8 +66,17 @@ fn rank(info: &wgpu::AdapterInfo) -> (u8, u8) {
 /// The best adapter among `backends`: a real GPU before a software one, a
 /// native API before OpenGL.
 pub fn best_adapter(instance: &wgpu::Instance, backends: wgpu::Backends) -> Option<wgpu::Adapter> {
-    let adapters = pollster::block_on(instance.enumerate_adapters(backends));
-    adapters.into_iter().max_by_key(|a| rank(&a.get_info()))
+    // native APIs first: OpenGL is asked only when they give nothing, which
+    // also spares the EGL probe (and its log noise) on most machines
+    let native = backends - wgpu::Backends::GL;
+    [native, backends & wgpu::Backends::GL]
+        .into_iter()
+        .filter(|b| !b.is_empty())
+        .find_map(|b| {
+            pollster::block_on(instance.enumerate_adapters(b))
+                .into_iter()
+                .max_by_key(|a| rank(&a.get_info()))
+        })
 }
 
 /// Features Onde uses when present: GPU timestamps for the stage timings.
