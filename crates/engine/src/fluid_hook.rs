@@ -8,6 +8,7 @@ use onde_sph::{Fluid, FluidError, FluidParams, Pointer, STAGES, StepReport};
 
 use crate::camera::Camera;
 use crate::fluid_render::{ColorMode, FluidRenderer, FluidStyle};
+use crate::fluid_surface::{SurfaceRenderer, SurfaceStyle};
 use crate::hook::{FluidHook, InteractionState, Mode};
 use crate::level::Level;
 use crate::render::{FrameContext, Renderer};
@@ -23,6 +24,8 @@ const MAX_FRAME_DT: f32 = 0.1;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Controls {
     pub color_mode: ColorMode,
+    /// A smooth screen-space water surface; else lit spheres.
+    pub surface: bool,
     pub paused: bool,
     /// Radius of the push/pull tube around the pointer ray (m).
     pub pointer_radius: f32,
@@ -35,6 +38,7 @@ impl Default for Controls {
     fn default() -> Self {
         Self {
             color_mode: ColorMode::Speed,
+            surface: true,
             paused: false,
             pointer_radius: 0.15,
             pointer_strength: 40.0,
@@ -66,6 +70,9 @@ pub struct SphHook {
     device: Option<wgpu::Device>,
     queue: Option<wgpu::Queue>,
     renderer: Option<FluidRenderer>,
+    surface: Option<SurfaceRenderer>,
+    /// Target size seen by the last `draw` (the surface textures follow it).
+    last_size: std::cell::Cell<(u32, u32)>,
     fluid: Option<Fluid>,
     level: Option<Level>,
     colliders: Vec<onde_sph::Collider>,
@@ -91,6 +98,8 @@ impl SphHook {
             device: None,
             queue: None,
             renderer: None,
+            surface: None,
+            last_size: std::cell::Cell::new((1280, 720)),
             fluid: None,
             level: None,
             colliders: Vec::new(),
@@ -229,6 +238,12 @@ impl FluidHook for SphHook {
             renderer.depth_format(),
             renderer.sample_count(),
         ));
+        self.surface = Some(SurfaceRenderer::new(
+            device,
+            renderer.camera_layout(),
+            renderer.color_format(),
+            renderer.sample_count(),
+        ));
     }
 
     fn on_level_loaded(
@@ -250,19 +265,53 @@ impl FluidHook for SphHook {
 
     fn update(
         &mut self,
-        _device: &wgpu::Device,
-        _queue: &wgpu::Queue,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         scene: &Scene,
-        _camera: &Camera,
+        camera: &Camera,
         dt: f32,
         interaction: &InteractionState,
     ) {
         self.times.frame_ms = dt * 1e3;
         self.step(encoder, scene, dt, interaction);
+        if !self.controls.surface {
+            return;
+        }
+        let (Some(fluid), Some(surface)) = (&self.fluid, &mut self.surface) else {
+            return;
+        };
+        let p = fluid.params();
+        surface.prepare(
+            device,
+            queue,
+            encoder,
+            camera,
+            self.last_size.get(),
+            SurfaceStyle {
+                radius: 0.8 * p.particle_spacing,
+                mode: self.controls.color_mode as u32,
+                rest_density: p.rest_density,
+            },
+            (
+                fluid.positions_buffer(),
+                fluid.velocities_buffer(),
+                fluid.len() as u32,
+            ),
+        );
     }
 
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
+        self.last_size.set(ctx.size);
+        if self.fluid.is_none() {
+            return;
+        }
+        if self.controls.surface
+            && let Some(surface) = &self.surface
+        {
+            surface.draw(pass, ctx.camera_bind_group);
+            return;
+        }
         let (Some(fluid), Some(renderer), Some(queue)) = (&self.fluid, &self.renderer, &self.queue)
         else {
             return;

@@ -100,6 +100,10 @@ fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
             hook.request_reset();
         }
     });
+    ui.checkbox(
+        &mut hook.controls.surface,
+        "smooth water surface (else spheres)",
+    );
     ui.horizontal(|ui| {
         ui.label("colour");
         for mode in ColorMode::ALL {

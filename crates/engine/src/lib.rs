@@ -11,6 +11,7 @@ pub mod camera;
 pub mod fluid_hook;
 mod fluid_panel;
 pub mod fluid_render;
+pub mod fluid_surface;
 pub mod game;
 pub mod hook;
 pub mod input;

@@ -1,0 +1,81 @@
+// render::fluid_splat — first pass of the screen-space fluid: each particle
+// as a camera-facing sphere impostor. `fs_depth` keeps the nearest sphere's
+// view distance and a shading attribute (speed or density error) per pixel;
+// `fs_thickness` adds up how much water each pixel looks through.
+
+struct FluidView {
+    view: mat4x4<f32>,
+    proj: mat4x4<f32>,
+    inv_proj: mat4x4<f32>,
+    viewport: vec4<f32>,    // width, height, 1/width, 1/height (px)
+    radius: f32,            // particle radius (m)
+    mode: u32,              // 0 = speed, 1 = density, 2 = water
+    rest_density: f32,
+    blur_scale: f32,        // blur radius in particle radii
+    blur_dir: vec2<f32>,    // (1, 0) or (0, 1) in the blur passes
+    _pad: vec2<f32>,
+}
+
+@group(0) @binding(0) var<uniform> fv: FluidView;
+
+struct SplatOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) center_view: vec3<f32>,
+    @location(2) shade: f32,
+}
+
+@vertex
+fn vs_main(
+    @builtin(vertex_index) vi: u32,
+    @location(0) position: vec4<f32>,  // xyz, w = density
+    @location(1) velocity: vec4<f32>,  // xyz, w = pressure
+) -> SplatOut {
+    var corners = array<vec2<f32>, 6>(
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
+    );
+    let uv = corners[vi];
+    let center = (fv.view * vec4<f32>(position.xyz, 1.0)).xyz;
+    var out: SplatOut;
+    out.clip = fv.proj * vec4<f32>(center + vec3<f32>(uv * fv.radius, 0.0), 1.0);
+    out.uv = uv;
+    out.center_view = center;
+    if fv.mode == 1u {
+        out.shade = (position.w - fv.rest_density) / fv.rest_density;
+    } else {
+        out.shade = length(velocity.xyz);
+    }
+    return out;
+}
+
+struct DepthOut {
+    @location(0) value: vec2<f32>,   // view distance (m), attribute
+    @builtin(frag_depth) depth: f32,
+}
+
+@fragment
+fn fs_depth(in: SplatOut) -> DepthOut {
+    let d2 = dot(in.uv, in.uv);
+    if d2 > 1.0 {
+        discard;
+    }
+    let surface = in.center_view + vec3<f32>(0.0, 0.0, sqrt(1.0 - d2) * fv.radius);
+    let clip = fv.proj * vec4<f32>(surface, 1.0);
+    var out: DepthOut;
+    out.value = vec2<f32>(-surface.z, in.shade);
+    out.depth = clip.z / clip.w;
+    return out;
+}
+
+@fragment
+fn fs_thickness(in: SplatOut) -> @location(0) vec4<f32> {
+    let d2 = dot(in.uv, in.uv);
+    if d2 > 1.0 {
+        discard;
+    }
+    // about the chord length through the sphere (m), with a soft edge so the
+    // sum over overlapping particles stays smooth
+    let w = 1.0 - d2;
+    return vec4<f32>(2.0 * fv.radius * w * w, 0.0, 0.0, 0.0);
+}
