@@ -362,3 +362,38 @@ fn unwritable_export_folder_fails_before_anything_is_written() {
     assert!(!stats.exists() && !stats.with_extension("jsonl.part").exists());
     assert_eq!(fluid.time(), 0.0, "the fluid ran anyway");
 }
+
+/// The fluid drawn offscreen: water-blue where the fluid block projects,
+/// as a smooth surface and as spheres; the sky stays above it.
+#[test]
+fn offscreen_render_shows_the_fluid_where_it_is() {
+    use onde_engine::offscreen::{OFFSCREEN_FORMAT, render_game};
+    use onde_engine::{Game, Renderer, resolve_level};
+    let g = gpu();
+    let size = (320, 192);
+    for surface in [true, false] {
+        let path = resolve_level("dam_break").unwrap();
+        let level = load_level(&path).unwrap();
+        let centre = (level.fluid_blocks[0].min + level.fluid_blocks[0].max) * 0.5;
+        let controls = Controls {
+            surface,
+            ..Controls::default()
+        };
+        let mut game = Game::new(level, path, Box::new(SphHook::new(controls)));
+        let mut renderer = Renderer::new(&g.device, &g.queue, OFFSCREEN_FORMAT);
+        game.hook.init(&g.device, &g.queue, &renderer);
+        renderer.show_fluid_blocks = !game.hook.draws_fluid();
+        game.level_loaded(&g.device, &g.queue);
+        // two frames: the surface textures follow the size of the first
+        let img = render_game(&g.device, &g.queue, &mut renderer, &mut game, 2, size).unwrap();
+        let p = game.camera.world_to_screen(centre, size.0, size.1).unwrap();
+        let c = img.get_pixel(p.x as u32, p.y as u32).0;
+        let (r, gr, b) = (c[0] as f32, c[1] as f32, c[2] as f32);
+        assert!(
+            b > r + 40.0 && b > gr,
+            "surface {surface}: fluid at {p} is {c:?}, not water-blue"
+        );
+        let sky = img.get_pixel(size.0 / 2, 2).0;
+        assert!(sky[2] > 150, "sky {sky:?}");
+    }
+}

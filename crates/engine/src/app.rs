@@ -100,6 +100,13 @@ struct Gfx {
     ui_format: wgpu::TextureFormat,
     renderer: Renderer,
     ui: Ui,
+    /// The 3D scene is drawn at this fraction of the window's resolution
+    /// and scaled up (egui stays sharp): 0.5 on software adapters, where
+    /// every pixel is shaded on the CPU; 1 on GPUs. `ONDE_RENDER_SCALE`
+    /// overrides it (0.25 ..= 1).
+    render_scale: f32,
+    scaled: Option<((u32, u32), wgpu::TextureView)>,
+    blitter: wgpu::util::TextureBlitter,
 }
 
 impl Gfx {
@@ -174,7 +181,21 @@ impl Gfx {
                 .filter(|f| *f != format)
                 .collect(),
         };
-        let renderer = Renderer::new(&device, &queue, view_format);
+        // a software adapter (lavapipe, llvmpipe) pays for every sample on
+        // the CPU: draw without MSAA there to stay interactive
+        let software = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        let render_scale = std::env::var("ONDE_RENDER_SCALE")
+            .ok()
+            .and_then(|v| v.parse::<f32>().ok())
+            .filter(|v| v.is_finite())
+            .map(|v| v.clamp(0.25, 1.0))
+            .unwrap_or(if software { 0.5 } else { 1.0 });
+        let blitter = wgpu::util::TextureBlitter::new(&device, view_format);
+        let renderer = if software {
+            Renderer::with_sample_count(&device, &queue, view_format, 1)
+        } else {
+            Renderer::new(&device, &queue, view_format)
+        };
         let ui = Ui::new(&window, &device, ui_format);
         let mut gfx = Self {
             window,
@@ -188,6 +209,9 @@ impl Gfx {
             ui_format,
             renderer,
             ui,
+            render_scale,
+            scaled: None,
+            blitter,
         };
         gfx.configure();
         Ok(gfx)
@@ -195,6 +219,33 @@ impl Gfx {
 
     fn size(&self) -> (u32, u32) {
         (self.config.width, self.config.height)
+    }
+
+    /// The reduced-resolution target for a window of `w` x `h`.
+    fn scaled_target(&mut self, w: u32, h: u32) -> ((u32, u32), wgpu::TextureView) {
+        let size = (
+            ((w as f32 * self.render_scale) as u32).max(1),
+            ((h as f32 * self.render_scale) as u32).max(1),
+        );
+        if self.scaled.as_ref().is_none_or(|(s, _)| *s != size) {
+            let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("app::scaled scene"),
+                size: wgpu::Extent3d {
+                    width: size.0,
+                    height: size.1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: self.view_format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            });
+            self.scaled = Some((size, texture.create_view(&Default::default())));
+        }
+        self.scaled.clone().expect("just made")
     }
 
     fn minimised(&self) -> bool {
@@ -527,7 +578,14 @@ impl App {
 
         // ── the frame ─────────────────────────────────────────────────
         game.update(&gfx.device, &gfx.queue, &mut encoder, dt);
-        game.render(&mut gfx.renderer, &mut encoder, &view, (w, h));
+        if gfx.render_scale < 1.0 {
+            let scaled = gfx.scaled_target(w, h);
+            game.render(&mut gfx.renderer, &mut encoder, &scaled.1, scaled.0);
+            gfx.blitter
+                .copy(&gfx.device, &mut encoder, &scaled.1, &view);
+        } else {
+            game.render(&mut gfx.renderer, &mut encoder, &view, (w, h));
+        }
 
         if self.message.as_ref().is_some_and(|(_, error, at)| {
             at.elapsed() > Duration::from_secs(if *error { 20 } else { 6 })
@@ -581,7 +639,12 @@ impl App {
 
         self.frames += 1;
         if self.exit_after_frames.is_some_and(|n| self.frames >= n) {
-            log::info!("{} frames drawn, exiting", self.frames);
+            log::info!(
+                "{} frames drawn, exiting; last second: {:.1} fps ({:.1} ms per frame)",
+                self.frames,
+                self.fps.fps,
+                self.fps.frame_ms
+            );
             event_loop.exit();
         }
     }

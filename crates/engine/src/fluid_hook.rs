@@ -18,6 +18,9 @@ use crate::sim::{SizeOptions, level_fluid};
 /// The longest frame the fluid takes as one: after a stall (a window drag,
 /// a level load) it does not try to catch up.
 const MAX_FRAME_DT: f32 = 0.1;
+/// Frame time the sub-step budget aims under (18 frames per second, a
+/// margin over the 15 a software adapter must hold).
+const TARGET_FRAME_S: f32 = 1.0 / 18.0;
 
 /// What the panel and the pointer can change, with the ranges the panel
 /// allows; every value in range keeps the fluid stable (tests/fluid_game.rs).
@@ -84,6 +87,10 @@ pub struct SphHook {
     pub times: FrameTimes,
     pub error: Option<String>,
     level_request: Option<std::path::PathBuf>,
+    /// Sub-steps a frame may take now: lowered while frames are slower than
+    /// [`TARGET_FRAME_S`], so a slow machine slows the fluid down instead of
+    /// spiralling; never above the parameters' `max_substeps`.
+    budget: u32,
 }
 
 impl Default for SphHook {
@@ -110,6 +117,7 @@ impl SphHook {
             times: FrameTimes::default(),
             error: None,
             level_request: None,
+            budget: 2,
         }
     }
 
@@ -196,10 +204,18 @@ impl SphHook {
             self.times.report = StepReport::default();
             return;
         }
+        // halve on a slow frame, grow by one on a fast one
+        if dt > TARGET_FRAME_S {
+            self.budget = (self.budget / 2).max(1);
+        } else if dt < 0.75 * TARGET_FRAME_S {
+            self.budget = (self.budget + 1).min(onde_sph::MAX_SUBSTEPS);
+        }
         let frame_dt = if self.controls.paused {
             1.0 / 60.0
         } else {
-            dt.clamp(0.0, MAX_FRAME_DT)
+            // at most `budget` sub-steps: the fluid runs slower than real time
+            let cap = self.budget as f32 * fluid.derived().max_dt;
+            dt.clamp(0.0, MAX_FRAME_DT).min(cap)
         };
         let t = Instant::now();
         self.times.report = fluid.step(encoder, frame_dt);

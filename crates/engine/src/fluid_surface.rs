@@ -13,6 +13,9 @@ const SURFACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
 const THICKNESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 /// Horizontal + vertical blur rounds.
 const BLUR_ROUNDS: usize = 2;
+/// The surface is built at half the target's resolution (a quarter of the
+/// pixels to splat and blur); the blur hides the difference.
+const RESOLUTION_SCALE: f32 = 0.5;
 
 macro_rules! shader {
     ($file:literal) => {
@@ -359,7 +362,10 @@ impl SurfaceRenderer {
         style: SurfaceStyle,
         particles: (&wgpu::Buffer, &wgpu::Buffer, u32),
     ) {
-        let size = (size.0.max(1), size.1.max(1));
+        let size = (
+            ((size.0 as f32 * RESOLUTION_SCALE) as u32).max(1),
+            ((size.1 as f32 * RESOLUTION_SCALE) as u32).max(1),
+        );
         self.ensure_targets(device, size);
         let (w, h) = (size.0 as f32, size.1 as f32);
         let proj = camera.projection(w / h);
