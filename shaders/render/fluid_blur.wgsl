@@ -34,7 +34,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec2<f32> {
     }
     // a particle radius on screen, in pixels, at this distance
     let px = fv.blur_scale * fv.radius * fv.proj[1][1] * 0.5 * fv.viewport.y / center.x;
-    let reach = i32(clamp(px, 1.0, 16.0));
+    let reach = i32(clamp(px, 1.0, 20.0));
     let sigma = max(f32(reach) * 0.5, 0.5);
     let depth_falloff = 2.0 * fv.radius;
     var sum = vec2<f32>(0.0);

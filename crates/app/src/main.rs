@@ -31,6 +31,9 @@ struct Cli {
     /// Write a PNG of the level without opening a window.
     #[arg(long)]
     screenshot: Option<PathBuf>,
+    /// With --screenshot: write every K-th frame (FILE_000020.png, ...) instead of the last.
+    #[arg(long, requires = "screenshot", value_parser = clap::value_parser!(u32).range(1..))]
+    sequence_every: Option<u32>,
     /// Width in pixels (window or screenshot).
     #[arg(long, default_value_t = 1280)]
     width: u32,
@@ -99,6 +102,19 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
     }
     if cli.frames.is_some() && cli.screenshot.is_none() {
         anyhow::bail!("--frames needs --screenshot (a PNG) or --headless");
+    }
+    if let (Some(out), Some(every)) = (&cli.screenshot, cli.sequence_every) {
+        let frames = cli.frames.unwrap_or(every);
+        let written = onde_engine::offscreen::render_sequence(
+            &path,
+            frames,
+            every,
+            out,
+            size,
+            Box::new(SphHook::new(controls)),
+        )?;
+        println!("wrote {} frames", written.len());
+        return Ok(());
     }
     if let Some(out) = &cli.screenshot {
         let frames = cli.frames.unwrap_or(1);

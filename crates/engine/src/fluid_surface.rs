@@ -377,7 +377,7 @@ impl SurfaceRenderer {
             radius: style.radius,
             mode: style.mode,
             rest_density: style.rest_density,
-            blur_scale: 2.5,
+            blur_scale: 4.0,
             blur_dir: [0.0, 0.0],
             _pad: [0.0; 2],
         };

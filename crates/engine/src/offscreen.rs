@@ -175,3 +175,47 @@ pub fn render_to_png(
         .with_context(|| format!("writing {}", out.display()))?;
     Ok(())
 }
+
+/// `--screenshot out.png --sequence-every K`: like [`render_to_png`], but
+/// writes every K-th frame as `out_000020.png`, `out_000040.png`, ...
+pub fn render_sequence(
+    level_path: &Path,
+    frames: u32,
+    every: u32,
+    out: &Path,
+    size: (u32, u32),
+    hook: Box<dyn FluidHook>,
+) -> anyhow::Result<Vec<std::path::PathBuf>> {
+    anyhow::ensure!(every >= 1, "--sequence-every must be at least 1");
+    let level = load_level(level_path)?;
+    let gpu = onde_sph::device::headless()?;
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT);
+    let mut game = Game::new(level, level_path.to_path_buf(), hook);
+    game.hook.init(&gpu.device, &gpu.queue, &renderer);
+    renderer.show_fluid_blocks = !game.hook.draws_fluid();
+    game.level_loaded(&gpu.device, &gpu.queue);
+    if let Some(e) = &game.hook_error {
+        anyhow::bail!("fluid: {e}");
+    }
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let stem = out.file_stem().and_then(|s| s.to_str()).unwrap_or("frame");
+    let mut written = Vec::new();
+    for k in 1..=frames / every {
+        let image = render_game(
+            &gpu.device,
+            &gpu.queue,
+            &mut renderer,
+            &mut game,
+            every,
+            size,
+        )?;
+        let path = out.with_file_name(format!("{stem}_{:06}.png", k * every));
+        image
+            .save(&path)
+            .with_context(|| format!("writing {}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
+}
