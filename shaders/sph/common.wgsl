@@ -112,11 +112,16 @@ fn kernel_w(r: f32, h: f32) -> f32 {
 // below 2/3 (Thomas & Couchman): the true slope vanishes at r -> 0, which
 // lets close pairs clump; the held slope keeps them apart.
 fn kernel_dw_pressure(r: f32, h: f32) -> f32 {
+    if r < 2.0 / 3.0 * h {
+        return -1.0 / (PI * h * h * h * h);
+    }
+    return kernel_dw(r, h);
+}
+
+// dK/dr, the true slope.
+fn kernel_dw(r: f32, h: f32) -> f32 {
     let q = r / h;
     let s = 1.0 / (PI * h * h * h * h);
-    if q < 2.0 / 3.0 {
-        return -s;
-    }
     if q < 1.0 {
         return s * (-3.0 * q + 2.25 * q * q);
     }

@@ -145,20 +145,7 @@ pub fn render_to_png(
     size: (u32, u32),
     hook: Box<dyn FluidHook>,
 ) -> anyhow::Result<()> {
-    let level = load_level(level_path)?;
-    let gpu = onde_sph::device::headless()?;
-    log::info!("offscreen on {}", gpu.describe());
-    gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| {
-        log::error!("wgpu: {e}");
-    }));
-    let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT);
-    let mut game = Game::new(level, level_path.to_path_buf(), hook);
-    game.hook.init(&gpu.device, &gpu.queue, &renderer);
-    renderer.show_fluid_blocks = !game.hook.draws_fluid();
-    game.level_loaded(&gpu.device, &gpu.queue);
-    if let Some(e) = &game.hook_error {
-        anyhow::bail!("fluid: {e}");
-    }
+    let (gpu, mut renderer, mut game) = offscreen_game(level_path, hook)?;
     let image = render_game(
         &gpu.device,
         &gpu.queue,
@@ -187,16 +174,7 @@ pub fn render_sequence(
     hook: Box<dyn FluidHook>,
 ) -> anyhow::Result<Vec<std::path::PathBuf>> {
     anyhow::ensure!(every >= 1, "--sequence-every must be at least 1");
-    let level = load_level(level_path)?;
-    let gpu = onde_sph::device::headless()?;
-    let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT);
-    let mut game = Game::new(level, level_path.to_path_buf(), hook);
-    game.hook.init(&gpu.device, &gpu.queue, &renderer);
-    renderer.show_fluid_blocks = !game.hook.draws_fluid();
-    game.level_loaded(&gpu.device, &gpu.queue);
-    if let Some(e) = &game.hook_error {
-        anyhow::bail!("fluid: {e}");
-    }
+    let (gpu, mut renderer, mut game) = offscreen_game(level_path, hook)?;
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
@@ -218,4 +196,27 @@ pub fn render_sequence(
         written.push(path);
     }
     Ok(written)
+}
+
+/// A headless device, a renderer for offscreen targets and the level's
+/// game with `hook` loaded into it.
+fn offscreen_game(
+    level_path: &Path,
+    hook: Box<dyn FluidHook>,
+) -> anyhow::Result<(onde_sph::device::Gpu, Renderer, Game)> {
+    let level = load_level(level_path)?;
+    let gpu = onde_sph::device::headless()?;
+    log::info!("offscreen on {}", gpu.describe());
+    gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| {
+        log::error!("wgpu: {e}");
+    }));
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT);
+    let mut game = Game::new(level, level_path.to_path_buf(), hook);
+    game.hook.init(&gpu.device, &gpu.queue, &renderer);
+    renderer.show_fluid_blocks = !game.hook.draws_fluid();
+    game.level_loaded(&gpu.device, &gpu.queue);
+    if let Some(e) = &game.hook_error {
+        anyhow::bail!("fluid: {e}");
+    }
+    Ok((gpu, renderer, game))
 }

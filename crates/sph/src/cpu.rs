@@ -5,7 +5,7 @@
 use glam::{IVec3, Vec3, Vec4};
 use rayon::prelude::*;
 
-use crate::fluid::{validate_colliders, validate_particles, validate_pointer};
+use crate::fluid::{validate_colliders, validate_forces, validate_particles, validate_pointer};
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::kernel;
 use crate::params::substeps;
@@ -71,17 +71,12 @@ impl CpuFluid {
     }
 
     pub fn set_external_forces(&mut self, forces: &[Vec3]) -> Result<(), FluidError> {
+        validate_forces(forces, self.pos.len())?;
         if forces.is_empty() {
             self.ext.fill(Vec3::ZERO);
-            return Ok(());
+        } else {
+            self.ext.copy_from_slice(forces);
         }
-        if forces.len() != self.pos.len() {
-            return Err(FluidError::ForceCountMismatch {
-                count: forces.len(),
-                expected: self.pos.len(),
-            });
-        }
-        self.ext.copy_from_slice(forces);
         Ok(())
     }
 

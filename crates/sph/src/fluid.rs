@@ -154,6 +154,26 @@ pub(crate) fn validate_pointer(pointer: &Option<Pointer>) -> Result<(), FluidErr
     Ok(())
 }
 
+/// External forces: none (cleared), or one finite force per particle.
+pub(crate) fn validate_forces(forces: &[Vec3], expected: usize) -> Result<(), FluidError> {
+    if forces.is_empty() {
+        return Ok(());
+    }
+    if forces.len() != expected {
+        return Err(FluidError::ForceCountMismatch {
+            count: forces.len(),
+            expected,
+        });
+    }
+    match forces.iter().position(|f| !f.is_finite()) {
+        Some(index) => Err(FluidError::InvalidParticle {
+            index,
+            reason: "external force must be finite".into(),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// The most particles this device can hold.
 pub fn max_particles(limits: &wgpu::Limits) -> usize {
     let per_buffer = limits
@@ -426,21 +446,10 @@ impl Fluid {
     /// Per-particle external forces (N), in input order; they stay until
     /// replaced. An empty slice clears them.
     pub fn set_external_forces(&mut self, forces: &[Vec3]) -> Result<(), FluidError> {
+        validate_forces(forces, self.n as usize)?;
         let data = if forces.is_empty() {
             vec![[0.0f32; 4]; self.n as usize]
         } else {
-            if forces.len() != self.n as usize {
-                return Err(FluidError::ForceCountMismatch {
-                    count: forces.len(),
-                    expected: self.n as usize,
-                });
-            }
-            if let Some(index) = forces.iter().position(|f| !f.is_finite()) {
-                return Err(FluidError::InvalidParticle {
-                    index,
-                    reason: "external force must be finite".into(),
-                });
-            }
             vec4s(forces.iter().map(|f| (*f, 0.0)))
         };
         self.queue

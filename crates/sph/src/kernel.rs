@@ -32,17 +32,10 @@ pub fn dw(r: f32, h: f32) -> f32 {
 
 /// dK/dr used for pressure: the slope is held at its q = 2/3 value below 2/3.
 pub fn dw_pressure(r: f32, h: f32) -> f32 {
-    let q = r / h;
-    let s = 1.0 / (PI * h * h * h * h);
-    if q < 2.0 / 3.0 {
-        -s
-    } else if q < 1.0 {
-        s * (-3.0 * q + 2.25 * q * q)
-    } else if q < 2.0 {
-        let t = 2.0 - q;
-        s * (-0.75 * t * t)
+    if r < 2.0 / 3.0 * h {
+        -1.0 / (PI * h * h * h * h)
     } else {
-        0.0
+        dw(r, h)
     }
 }
 
