@@ -24,13 +24,23 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4<f32> {
     return vec4<f32>(xy * 2.0 - 1.0, 0.0, 1.0);
 }
 
+// (distance, attribute) from the two-half encoding of render::fluid_splat
+fn decode(t: vec4<f32>) -> vec2<f32> {
+    return vec2<f32>(t.x + t.y, t.z);
+}
+
+fn encode(v: vec2<f32>) -> vec4<f32> {
+    let hi = unpack2x16float(pack2x16float(vec2<f32>(v.x, 0.0))).x;
+    return vec4<f32>(hi, v.x - hi, v.y, 0.0);
+}
+
 @fragment
-fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec2<f32> {
+fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let size = vec2<i32>(textureDimensions(source));
     let p = vec2<i32>(frag.xy);
-    let center = textureLoad(source, p, 0).xy;
+    let center = decode(textureLoad(source, p, 0));
     if center.x <= 0.0 {
-        return center; // no fluid here
+        return vec4<f32>(0.0); // no fluid here
     }
     // a particle radius on screen, in pixels, at this distance
     let px = fv.blur_scale * fv.radius * fv.proj[1][1] * 0.5 * fv.viewport.y / center.x;
@@ -42,7 +52,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec2<f32> {
     let dir = vec2<i32>(fv.blur_dir);
     for (var i = -reach; i <= reach; i++) {
         let q = clamp(p + dir * i, vec2<i32>(0), size - 1);
-        let s = textureLoad(source, q, 0).xy;
+        let s = decode(textureLoad(source, q, 0));
         if s.x <= 0.0 {
             continue;
         }
@@ -52,5 +62,5 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec2<f32> {
         sum += s * w;
         weight += w;
     }
-    return sum / weight;
+    return encode(sum / weight);
 }

@@ -30,7 +30,7 @@ struct FluidView {
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(1) @binding(0) var<uniform> fv: FluidView;
-@group(1) @binding(1) var surface: texture_2d<f32>;    // blurred (distance, attribute)
+@group(1) @binding(1) var surface: texture_2d<f32>;    // blurred distance (two halves), attribute
 @group(1) @binding(2) var thickness: texture_2d<f32>;
 
 @vertex
@@ -49,7 +49,8 @@ fn view_point(p: vec2<i32>, d: f32, size: vec2<f32>) -> vec3<f32> {
 
 fn sample_point(p: vec2<i32>, size: vec2<i32>, fallback: vec3<f32>) -> vec3<f32> {
     let q = clamp(p, vec2<i32>(0), size - 1);
-    let d = textureLoad(surface, q, 0).x;
+    let t = textureLoad(surface, q, 0);
+    let d = t.x + t.y;
     if d <= 0.0 {
         return fallback;
     }
@@ -80,7 +81,8 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
     // the fluid textures may lag a resize by a frame: sample by uv
     let uv = frag.xy * camera.viewport.zw;
     let p = vec2<i32>(uv * vec2<f32>(tex_size));
-    let s = textureLoad(surface, p, 0).xy;
+    let texel = textureLoad(surface, p, 0);
+    let s = vec2<f32>(texel.x + texel.y, texel.z); // distance, attribute
     if s.x <= 0.0 {
         discard;
     }

@@ -50,8 +50,17 @@ fn vs_main(
 }
 
 struct DepthOut {
-    @location(0) value: vec2<f32>,   // view distance (m), attribute
+    // view distance (m) split in two halves (see encode_distance), attribute
+    @location(0) value: vec4<f32>,
     @builtin(frag_depth) depth: f32,
+}
+
+// Rgba16Float renders on every adapter (32-bit float targets do not on
+// OpenGL): the distance is stored as its half-float value plus the rest,
+// which keeps about 20 bits of precision.
+fn encode_distance(d: f32) -> vec2<f32> {
+    let hi = unpack2x16float(pack2x16float(vec2<f32>(d, 0.0))).x;
+    return vec2<f32>(hi, d - hi);
 }
 
 @fragment
@@ -63,7 +72,7 @@ fn fs_depth(in: SplatOut) -> DepthOut {
     let surface = in.center_view + vec3<f32>(0.0, 0.0, sqrt(1.0 - d2) * fv.radius);
     let clip = fv.proj * vec4<f32>(surface, 1.0);
     var out: DepthOut;
-    out.value = vec2<f32>(-surface.z, in.shade);
+    out.value = vec4<f32>(encode_distance(-surface.z), in.shade, 0.0);
     out.depth = clip.z / clip.w;
     return out;
 }

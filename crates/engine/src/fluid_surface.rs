@@ -9,7 +9,9 @@ use bytemuck::{Pod, Zeroable};
 use crate::camera::Camera;
 use crate::render::DEPTH_FORMAT;
 
-const SURFACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
+/// Renderable everywhere, OpenGL included (32-bit float targets are not);
+/// the shaders split the distance over two halves.
+const SURFACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 const THICKNESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 /// Horizontal + vertical blur rounds.
 const BLUR_ROUNDS: usize = 2;
