@@ -31,6 +31,20 @@ fn vs_main(
     @location(0) position: vec4<f32>,  // xyz, w = density
     @location(1) velocity: vec4<f32>,  // xyz, w = pressure
 ) -> SplatOut {
+    return splat(vi, position, velocity, fv.radius);
+}
+
+// thickness splats are twice as wide and soft, so their sum is smooth
+@vertex
+fn vs_thickness(
+    @builtin(vertex_index) vi: u32,
+    @location(0) position: vec4<f32>,
+    @location(1) velocity: vec4<f32>,
+) -> SplatOut {
+    return splat(vi, position, velocity, 2.0 * fv.radius);
+}
+
+fn splat(vi: u32, position: vec4<f32>, velocity: vec4<f32>, radius: f32) -> SplatOut {
     var corners = array<vec2<f32>, 6>(
         vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
         vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
@@ -38,7 +52,7 @@ fn vs_main(
     let uv = corners[vi];
     let center = (fv.view * vec4<f32>(position.xyz, 1.0)).xyz;
     var out: SplatOut;
-    out.clip = fv.proj * vec4<f32>(center + vec3<f32>(uv * fv.radius, 0.0), 1.0);
+    out.clip = fv.proj * vec4<f32>(center + vec3<f32>(uv * radius, 0.0), 1.0);
     out.uv = uv;
     out.center_view = center;
     if fv.mode == 1u {
@@ -83,8 +97,6 @@ fn fs_thickness(in: SplatOut) -> @location(0) vec4<f32> {
     if d2 > 1.0 {
         discard;
     }
-    // about the chord length through the sphere (m), with a soft edge so the
-    // sum over overlapping particles stays smooth
-    let w = 1.0 - d2;
-    return vec4<f32>(2.0 * fv.radius * w * w, 0.0, 0.0, 0.0);
+    // a Gaussian footprint holding about one particle's chord (m)
+    return vec4<f32>(2.0 * fv.radius * exp(-4.0 * d2), 0.0, 0.0, 0.0);
 }

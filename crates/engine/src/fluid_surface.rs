@@ -115,6 +115,7 @@ fn particle_buffers() -> [Option<wgpu::VertexBufferLayout<'static>>; 2] {
 struct PipelineSpec<'a> {
     label: &'a str,
     module: &'a wgpu::ShaderModule,
+    vertex: &'a str,
     fragment: &'a str,
     layouts: &'a [Option<&'a wgpu::BindGroupLayout>],
     particles: bool,
@@ -135,7 +136,7 @@ fn pipeline(device: &wgpu::Device, spec: PipelineSpec) -> wgpu::RenderPipeline {
         layout: Some(&layout),
         vertex: wgpu::VertexState {
             module: spec.module,
-            entry_point: Some("vs_main"),
+            entry_point: Some(spec.vertex),
             compilation_options: Default::default(),
             buffers: if spec.particles { &buffers } else { &[] },
         },
@@ -226,6 +227,7 @@ impl SurfaceRenderer {
                 PipelineSpec {
                     label: "render::fluid_splat depth",
                     module: &splat,
+                    vertex: "vs_main",
                     fragment: "fs_depth",
                     layouts: &[Some(&view_layout)],
                     particles: true,
@@ -239,6 +241,7 @@ impl SurfaceRenderer {
                 PipelineSpec {
                     label: "render::fluid_splat thickness",
                     module: &splat,
+                    vertex: "vs_thickness",
                     fragment: "fs_thickness",
                     layouts: &[Some(&view_layout)],
                     particles: true,
@@ -256,6 +259,7 @@ impl SurfaceRenderer {
                 PipelineSpec {
                     label: "render::fluid_blur",
                     module: &blur,
+                    vertex: "vs_main",
                     fragment: "fs_main",
                     layouts: &[Some(&view_layout), Some(&texture_layout)],
                     particles: false,
@@ -269,6 +273,7 @@ impl SurfaceRenderer {
                 PipelineSpec {
                     label: "render::fluid_composite",
                     module: &composite,
+                    vertex: "vs_main",
                     fragment: "fs_main",
                     layouts: &[Some(camera_layout), Some(&composite_layout)],
                     particles: false,
