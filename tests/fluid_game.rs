@@ -397,3 +397,32 @@ fn offscreen_render_shows_the_fluid_where_it_is() {
         assert!(sky[2] > 150, "sky {sky:?}");
     }
 }
+
+#[test]
+fn render_pass_time_exists_exactly_with_timestamp_queries() {
+    use onde_engine::offscreen::{OFFSCREEN_FORMAT, render_game};
+    use onde_engine::{Game, Renderer, resolve_level};
+    let g = gpu();
+    let path = resolve_level("pool").unwrap();
+    let mut game = Game::new(
+        load_level(&path).unwrap(),
+        path,
+        Box::new(SphHook::default()),
+    );
+    let mut renderer = Renderer::new(&g.device, &g.queue, OFFSCREEN_FORMAT);
+    game.hook.init(&g.device, &g.queue, &renderer);
+    game.level_loaded(&g.device, &g.queue);
+    for _ in 0..3 {
+        render_game(&g.device, &g.queue, &mut renderer, &mut game, 1, (128, 64)).unwrap();
+        g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    }
+    let has = g
+        .device
+        .features()
+        .contains(wgpu::Features::TIMESTAMP_QUERY);
+    let ms = renderer.gpu_ms();
+    assert_eq!(ms.is_some(), has, "render time {ms:?}, timestamps {has}");
+    if let Some(ms) = ms {
+        assert!(ms.is_finite() && ms > 0.0, "{ms} ms");
+    }
+}

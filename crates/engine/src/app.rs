@@ -630,6 +630,7 @@ impl App {
             |ctx| build_panels(ctx, &hud, hook.as_mut()),
         );
         gfx.queue.submit([encoder.finish()]);
+        gfx.renderer.fetch_timing();
         gfx.window.pre_present_notify();
         gfx.queue.present(frame);
         game.end_frame();

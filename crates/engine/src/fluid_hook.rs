@@ -66,6 +66,8 @@ pub struct FrameTimes {
     pub record_ms: f32,
     /// GPU time of one sub-step, per stage, where timestamps exist.
     pub stages: Option<[f32; STAGES.len()]>,
+    /// GPU time of the engine's main render pass (entities and water).
+    pub render_gpu_ms: Option<f32>,
     pub report: StepReport,
 }
 
@@ -76,6 +78,7 @@ pub struct SphHook {
     surface: Option<SurfaceRenderer>,
     /// Target size seen by the last `draw` (the surface textures follow it).
     last_size: std::cell::Cell<(u32, u32)>,
+    render_gpu_ms: std::cell::Cell<Option<f32>>,
     fluid: Option<Fluid>,
     level: Option<Level>,
     colliders: Vec<onde_sph::Collider>,
@@ -107,6 +110,7 @@ impl SphHook {
             renderer: None,
             surface: None,
             last_size: std::cell::Cell::new((1280, 720)),
+            render_gpu_ms: std::cell::Cell::new(None),
             fluid: None,
             level: None,
             colliders: Vec::new(),
@@ -191,6 +195,7 @@ impl SphHook {
         };
         fluid.fetch_timings();
         self.times.stages = fluid.stage_timings();
+        self.times.render_gpu_ms = self.render_gpu_ms.get();
         self.colliders = scene.colliders();
         if let Err(e) = fluid.set_colliders(&self.colliders) {
             self.error = Some(e.to_string());
@@ -319,6 +324,7 @@ impl FluidHook for SphHook {
 
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
         self.last_size.set(ctx.size);
+        self.render_gpu_ms.set(ctx.render_gpu_ms);
         if self.fluid.is_none() {
             return;
         }

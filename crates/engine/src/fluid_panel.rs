@@ -49,13 +49,17 @@ fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
         1e3 / t.frame_ms.max(1e-3),
         t.frame_ms
     ));
-    match gpu_sim {
-        Some(sim) => ui.label(format!(
+    match (gpu_sim, t.render_gpu_ms) {
+        (Some(sim), Some(render)) => ui.label(format!(
+            "GPU: simulation {sim:.1} ms, render {render:.1} ms (main pass); CPU recording {:.1} ms",
+            t.record_ms
+        )),
+        (Some(sim), None) => ui.label(format!(
             "simulation {sim:.1} ms GPU + {:.1} ms CPU, rendering and rest {:.1} ms",
             t.record_ms,
             (t.frame_ms - sim - t.record_ms).max(0.0)
         )),
-        None => ui.label(format!(
+        (None, _) => ui.label(format!(
             "simulation recorded in {:.1} ms CPU (no GPU timestamps here)",
             t.record_ms
         )),
@@ -74,6 +78,11 @@ fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
                 egui::Grid::new("stages").num_columns(2).show(ui, |ui| {
                     for (name, ms) in STAGES.iter().zip(stages) {
                         ui.label(*name);
+                        ui.label(format!("{ms:.3} ms"));
+                        ui.end_row();
+                    }
+                    if let Some(ms) = t.render_gpu_ms {
+                        ui.label("render (per frame)");
                         ui.label(format!("{ms:.3} ms"));
                         ui.end_row();
                     }

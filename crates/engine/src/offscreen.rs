@@ -130,6 +130,7 @@ pub fn render_game(
             target.copy_out(&mut encoder);
         }
         queue.submit([encoder.finish()]);
+        renderer.fetch_timing();
         game.end_frame();
     }
     target.read(device)

@@ -7,7 +7,7 @@ use crate::gpu_types::{GpuCollider, SimParams};
 use crate::params::substeps;
 use crate::shaders::{self, compute_pipeline};
 use crate::sort::{self, RadixSort, SortBinding};
-use crate::timing::StageTimer;
+use crate::timing::PassTimer;
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_COLLIDERS, MAX_SUBSTEPS, Particle,
     ParticleState, Pointer,
@@ -93,7 +93,7 @@ pub struct Fluid {
     pointer: Option<Pointer>,
     slot_cursor: u32,
     time: f64,
-    timer: Option<StageTimer>,
+    timer: Option<PassTimer>,
 }
 
 /// Checks the input particles: finite and inside the container.
@@ -373,7 +373,7 @@ impl Fluid {
             pointer: None,
             slot_cursor: 0,
             time: 0.0,
-            timer: StageTimer::new(device, queue),
+            timer: PassTimer::new(device, queue, STAGES.len(), "sph::timestamps"),
         })
     }
 
@@ -533,7 +533,7 @@ impl Fluid {
         self.timer
             .as_ref()
             .filter(|_| timed)
-            .map(|t| t.writes(stage))
+            .map(|t| t.compute_writes(stage))
     }
 
     fn pass(
@@ -583,7 +583,7 @@ impl Fluid {
     /// GPU milliseconds per stage ([`STAGES`] order) of one sub-step of a
     /// recent frame; `None` where the adapter has no timestamp queries.
     pub fn stage_timings(&self) -> Option<[f32; STAGES.len()]> {
-        self.timer.as_ref().and_then(|t| t.latest())
+        self.timer.as_ref()?.latest()?.try_into().ok()
     }
 
     /// Blocking read-back of every particle, in input order.

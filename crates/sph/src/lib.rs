@@ -17,7 +17,7 @@ mod particle;
 pub mod setup;
 pub mod shaders;
 pub mod sort;
-mod timing;
+pub mod timing;
 
 pub use error::FluidError;
 pub use fluid::{DebugState, Fluid, STAGES, StepReport, max_particles, read_buffer};

@@ -1,48 +1,58 @@
-//! GPU time per stage from timestamp queries, read back without stalling:
-//! the first sub-step of a frame is timed, its results arrive a frame or
-//! two later.
+//! GPU time per pass from timestamp queries, read back without stalling:
+//! a frame's passes are timed when the read-back buffer is free, and their
+//! times arrive a frame or two later. The fluid times its stages with it,
+//! the engine its main render pass.
 
 use std::sync::{Arc, Mutex};
 
-use crate::fluid::STAGES;
-
-const QUERIES: u32 = 2 * STAGES.len() as u32;
-
-pub(crate) struct StageTimer {
+pub struct PassTimer {
+    passes: u32,
     queries: wgpu::QuerySet,
     resolve: wgpu::Buffer,
     readback: wgpu::Buffer,
     period_ns: f32,
     /// Set while `readback` is mapped or being mapped.
     busy: Arc<Mutex<bool>>,
-    latest: Arc<Mutex<Option<[f32; STAGES.len()]>>>,
+    latest: Arc<Mutex<Option<Vec<f32>>>>,
     copied: bool,
 }
 
-impl StageTimer {
-    pub(crate) fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Option<Self> {
-        if !device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
+impl PassTimer {
+    /// `None` where the device has no timestamp queries.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        passes: usize,
+        label: &str,
+    ) -> Option<Self> {
+        if !device.features().contains(wgpu::Features::TIMESTAMP_QUERY) || passes == 0 {
             return None;
         }
-        let size = 8 * QUERIES as u64;
+        let passes = passes as u32;
+        let size = 16 * passes as u64;
+        let buffer = |suffix: &str, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(&format!("{label} {suffix}")),
+                size,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
         Some(Self {
+            passes,
             queries: device.create_query_set(&wgpu::QuerySetDescriptor {
-                label: Some("sph::timestamps"),
+                label: Some(label),
                 ty: wgpu::QueryType::Timestamp,
-                count: QUERIES,
+                count: 2 * passes,
             }),
-            resolve: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("sph::timestamps_resolve"),
-                size,
-                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                mapped_at_creation: false,
-            }),
-            readback: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("sph::timestamps_readback"),
-                size,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            resolve: buffer(
+                "resolve",
+                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            readback: buffer(
+                "readback",
+                wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            ),
             period_ns: queue.get_timestamp_period(),
             busy: Arc::new(Mutex::new(false)),
             latest: Arc::new(Mutex::new(None)),
@@ -50,8 +60,8 @@ impl StageTimer {
         })
     }
 
-    /// Timestamp writes around stage `index`, when this frame is timed.
-    pub(crate) fn writes(&self, index: usize) -> wgpu::ComputePassTimestampWrites<'_> {
+    /// Timestamp writes around compute pass `index`.
+    pub fn compute_writes(&self, index: usize) -> wgpu::ComputePassTimestampWrites<'_> {
         wgpu::ComputePassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(2 * index as u32),
@@ -59,21 +69,30 @@ impl StageTimer {
         }
     }
 
-    /// Whether the readback buffer is free for this frame's results.
-    pub(crate) fn can_time(&self) -> bool {
+    /// Timestamp writes around render pass `index`.
+    pub fn render_writes(&self, index: usize) -> wgpu::RenderPassTimestampWrites<'_> {
+        wgpu::RenderPassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: Some(2 * index as u32),
+            end_of_pass_write_index: Some(2 * index as u32 + 1),
+        }
+    }
+
+    /// Whether this frame can be timed (the read-back buffer is free).
+    pub fn can_time(&self) -> bool {
         !*self.busy.lock().unwrap()
     }
 
-    /// After the timed stages: resolve and copy for reading.
-    pub(crate) fn finish(&mut self, encoder: &mut wgpu::CommandEncoder) {
-        encoder.resolve_query_set(&self.queries, 0..QUERIES, &self.resolve, 0);
+    /// After the timed passes: resolve and copy for reading.
+    pub fn finish(&mut self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.resolve_query_set(&self.queries, 0..2 * self.passes, &self.resolve, 0);
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, self.resolve.size());
         *self.busy.lock().unwrap() = true;
         self.copied = true;
     }
 
     /// Starts mapping the copied results; call after submitting the frame.
-    pub(crate) fn fetch(&mut self) {
+    pub fn fetch(&mut self) {
         if !self.copied {
             return;
         }
@@ -90,11 +109,10 @@ impl StageTimer {
                 if result.is_ok() {
                     if let Ok(view) = buffer.slice(..).get_mapped_range() {
                         let ticks: &[u64] = bytemuck::cast_slice(&view);
-                        let mut ms = [0.0f32; STAGES.len()];
-                        for (i, m) in ms.iter_mut().enumerate() {
-                            let d = ticks[2 * i + 1].saturating_sub(ticks[2 * i]);
-                            *m = d as f32 * period * 1e-6;
-                        }
+                        let ms = ticks
+                            .chunks_exact(2)
+                            .map(|t| t[1].saturating_sub(t[0]) as f32 * period * 1e-6)
+                            .collect();
                         *latest.lock().unwrap() = Some(ms);
                     }
                     buffer.unmap();
@@ -103,7 +121,8 @@ impl StageTimer {
             });
     }
 
-    pub(crate) fn latest(&self) -> Option<[f32; STAGES.len()]> {
-        *self.latest.lock().unwrap()
+    /// Milliseconds per pass of a recent timed frame.
+    pub fn latest(&self) -> Option<Vec<f32>> {
+        self.latest.lock().unwrap().clone()
     }
 }

@@ -97,6 +97,8 @@ pub struct FrameContext<'a> {
     pub color_format: wgpu::TextureFormat,
     pub depth_format: wgpu::TextureFormat,
     pub sample_count: u32,
+    /// GPU milliseconds of a recent main pass (timestamp queries), if any.
+    pub render_gpu_ms: Option<f32>,
 }
 
 struct Targets {
@@ -146,6 +148,8 @@ pub struct Renderer {
     /// fluid is drawn; turn off once the fluid draws itself).
     pub show_fluid_blocks: bool,
     pub fluid_block_color: Vec4,
+    /// GPU time of the main pass, where the adapter has timestamps.
+    timer: Option<onde_sph::timing::PassTimer>,
 }
 
 fn sample_count_for(format: wgpu::TextureFormat, device: &wgpu::Device) -> u32 {
@@ -421,7 +425,21 @@ impl Renderer {
             container_color: Vec4::new(0.75, 0.9, 1.0, 1.0),
             show_fluid_blocks: true,
             fluid_block_color: Vec4::new(0.1, 0.45, 1.0, 1.0),
+            timer: onde_sph::timing::PassTimer::new(device, queue, 1, "render::timestamps"),
         }
+    }
+
+    /// Call after submitting a frame: starts reading its main-pass time.
+    pub fn fetch_timing(&mut self) {
+        if let Some(t) = &mut self.timer {
+            t.fetch();
+        }
+    }
+
+    /// GPU milliseconds of a recent main pass (sky, entities and whatever
+    /// `extra` drew), where the adapter has timestamp queries.
+    pub fn gpu_ms(&self) -> Option<f32> {
+        self.timer.as_ref()?.latest()?.first().copied()
     }
 
     fn object_resources(
@@ -646,6 +664,8 @@ impl Renderer {
             Some(msaa) => (msaa, Some(target)),
             None => (target, None),
         };
+        let timed = self.timer.as_ref().is_some_and(|t| t.can_time());
+        let gpu_ms = self.gpu_ms();
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("render::main pass"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -669,7 +689,11 @@ impl Renderer {
                 }),
                 stencil_ops: None,
             }),
-            timestamp_writes: None,
+            timestamp_writes: self
+                .timer
+                .as_ref()
+                .filter(|_| timed)
+                .map(|t| t.render_writes(0)),
             occlusion_query_set: None,
             multiview_mask: None,
         });
@@ -716,8 +740,13 @@ impl Renderer {
             color_format: self.color_format,
             depth_format: DEPTH_FORMAT,
             sample_count: self.sample_count,
+            render_gpu_ms: gpu_ms,
         };
         extra(&mut pass, &ctx);
+        drop(pass);
+        if timed && let Some(t) = &mut self.timer {
+            t.finish(encoder);
+        }
     }
 }
 
