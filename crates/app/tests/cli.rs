@@ -1,0 +1,91 @@
+//! The `onde` binary's command line: bad input gives a message and a
+//! non-zero exit, and a headless run writes what it was asked to.
+
+use std::process::Command;
+
+fn onde(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_onde"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", "/tmp")
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn unknown_level_lists_the_available_ones() {
+    let (code, _, err) = onde(&["--level", "no_such_level", "--headless", "--frames", "1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("dam_break") && err.contains("pool") && err.contains("canal"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_arguments_are_refused_by_name() {
+    let (code, _, err) = onde(&["--headless"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--frames"), "{err}");
+    let (code, _, err) = onde(&["--headless", "--frames", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--frames"), "{err}");
+    let (code, _, err) = onde(&["--export-dir", "/tmp/x"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--headless"), "{err}");
+}
+
+#[test]
+fn unwritable_export_folder_fails_and_writes_nothing() {
+    let stats = std::env::temp_dir().join(format!("onde-cli-{}.jsonl", std::process::id()));
+    let (code, _, err) = onde(&[
+        "--headless",
+        "--level",
+        "pool",
+        "--particles",
+        "500",
+        "--frames",
+        "3",
+        "--export-dir",
+        "/proc/onde-no",
+        "--stats",
+        stats.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("export folder"), "{err}");
+    assert!(!stats.exists());
+}
+
+#[test]
+fn headless_run_writes_stats_and_a_summary() {
+    let dir = std::env::temp_dir().join(format!("onde-cli-run-{}", std::process::id()));
+    let stats = dir.join("stats.jsonl");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, out, err) = onde(&[
+        "--headless",
+        "--level",
+        "canal",
+        "--particles",
+        "500",
+        "--frames",
+        "4",
+        "--export-dir",
+        dir.join("ply").to_str().unwrap(),
+        "--export-every",
+        "2",
+        "--stats",
+        stats.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("4 frames") && out.contains("2 PLY files"),
+        "{out}"
+    );
+    assert_eq!(std::fs::read_to_string(&stats).unwrap().lines().count(), 4);
+    assert!(dir.join("ply/frame_000004.ply").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
