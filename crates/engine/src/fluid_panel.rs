@@ -16,6 +16,7 @@ pub fn panel(ctx: &egui::Context, hook: &mut SphHook) {
         .default_width(260.0)
         .resizable(false)
         .collapsible(true)
+        .default_open(false)
         .show(ctx, |ui| contents(ui, hook));
 }
 
