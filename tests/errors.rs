@@ -125,6 +125,35 @@ fn each_bad_parameter_is_named() {
                 ..base
             },
         ),
+        (
+            "density_tolerance",
+            FluidParams {
+                density_tolerance: 0.0,
+                ..base
+            },
+        ),
+        (
+            "divergence_tolerance",
+            FluidParams {
+                divergence_tolerance: f32::NAN,
+                ..base
+            },
+        ),
+        (
+            "max_iterations",
+            FluidParams {
+                max_iterations: 0,
+                ..base
+            },
+        ),
+        (
+            "min_iterations",
+            FluidParams {
+                min_iterations: 101,
+                max_iterations: 100,
+                ..base
+            },
+        ),
     ];
     for (name, params) in cases {
         assert_eq!(invalid(params), name);
@@ -191,12 +220,27 @@ fn too_many_particles_for_the_device() {
     .unwrap();
     let (params, particles) = dam_break(5000);
     assert!(particles.len() > 4096);
-    let err = Fluid::new(&device, &queue, params, &particles).err();
+    let wcsph = FluidParams {
+        solver: onde_sph::Solver::Wcsph,
+        ..params
+    };
+    let err = Fluid::new(&device, &queue, wcsph, &particles).err();
     assert_eq!(
         err,
         Some(FluidError::TooManyParticles {
             count: particles.len(),
             max: 4096
+        })
+    );
+    // DFSPH's neighbour lists take 4 (1 + 64) bytes a particle
+    let (params, particles) = dam_break(300);
+    assert!(particles.len() > 4096 * 16 / 260);
+    let err = Fluid::new(&device, &queue, params, &particles).err();
+    assert_eq!(
+        err,
+        Some(FluidError::TooManyParticles {
+            count: particles.len(),
+            max: 4096 * 16 / 260
         })
     );
 }

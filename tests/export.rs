@@ -6,7 +6,7 @@ mod common;
 use common::gpu;
 use onde_sph::export::{Summary, read_ply, write_ply, write_ply_file};
 use onde_sph::setup::dam_break;
-use onde_sph::{Fluid, STAGES};
+use onde_sph::Fluid;
 
 #[test]
 fn exported_ply_reads_back_to_the_particles() {
@@ -103,7 +103,8 @@ fn stage_timings_exist_exactly_with_timestamp_queries() {
         "timings {timings:?}, timestamp queries {has}"
     );
     if let Some(ms) = timings {
-        assert_eq!(ms.len(), STAGES.len());
+        assert_eq!(ms.len(), fluid.stages().len());
+        assert_eq!(fluid.stages(), &onde_sph::DFSPH_STAGES[..]);
         assert!(ms.iter().all(|t| t.is_finite() && *t >= 0.0));
         assert!(
             ms.iter().sum::<f32>() > 0.0,

@@ -59,9 +59,16 @@ fn every_wgsl_file_validates() {
                 let expected = k.label.replace("::", "/") + ".wgsl";
                 assert_eq!(expected, rel, "pipeline label and file name differ");
             }
-            None => {
-                validate(&rel, &text);
-            }
+            None => match shaders::PRELUDES.iter().find(|(f, _)| *f == rel) {
+                // a shared file stands alone as the prelude it belongs to
+                Some((_, prelude)) => {
+                    assert!(prelude.ends_with(&text), "{rel}: embedded prelude is stale");
+                    validate(&rel, prelude);
+                }
+                None => {
+                    validate(&rel, &text);
+                }
+            },
         }
     }
 }
@@ -124,7 +131,16 @@ fn sim_params_layout_matches_wgsl() {
         pointer_radius,
         pointer_dir,
         pointer_strength,
-        substep_alpha
+        substep_alpha,
+        spacing,
+        min_iterations,
+        max_neighbours,
+        density_tolerance,
+        divergence_tolerance,
+        warm_density,
+        warm_divergence,
+        max_iterations,
+        max_iterations_density
     );
 }
 

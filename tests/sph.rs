@@ -1,12 +1,13 @@
-//! The GPU fluid against its CPU twin, brute force and physics.
+//! The WCSPH fluid (the seed's solver, `solver: Wcsph`) against its CPU
+//! twin, brute force and physics. DFSPH has its own suite in `dfsph.rs`.
 
 mod common;
 
 use common::{Rng, gpu};
 use glam::Vec3;
 use onde_sph::cpu::{self, CpuFluid};
-use onde_sph::setup::{dam_break, fill_box};
-use onde_sph::{Aabb, Fluid, FluidParams, Particle, ParticleState};
+use onde_sph::setup::fill_box;
+use onde_sph::{Aabb, Fluid, FluidParams, Particle, ParticleState, Solver};
 
 fn jitter(particles: &mut [Particle], rng: &mut Rng, pos: f32, vel: f32) {
     for p in particles {
@@ -15,6 +16,25 @@ fn jitter(particles: &mut [Particle], rng: &mut Rng, pos: f32, vel: f32) {
         let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
         p.velocity += r * vel;
     }
+}
+
+/// The defaults, with the seed's weakly compressible solver.
+fn wcsph_defaults() -> FluidParams {
+    FluidParams {
+        solver: Solver::Wcsph,
+        ..wcsph_defaults()
+    }
+}
+
+fn dam_break(n: usize) -> (FluidParams, Vec<Particle>) {
+    let (params, particles) = onde_sph::setup::dam_break(n);
+    (
+        FluidParams {
+            solver: Solver::Wcsph,
+            ..params
+        },
+        particles,
+    )
 }
 
 fn new_fluid(params: FluidParams, particles: &[Particle]) -> Fluid {
@@ -227,7 +247,7 @@ fn free_blob(seed: u64, vel: f32, stiffness: f32) -> (FluidParams, Vec<Particle>
         gravity: Vec3::ZERO,
         stiffness,
         container: Aabb::new(Vec3::splat(-2.0), Vec3::splat(2.0)),
-        ..FluidParams::default()
+        ..wcsph_defaults()
     };
     let half = 0.2;
     let mut particles = fill_box(
@@ -300,7 +320,7 @@ fn resting_column_settles_without_clumping() {
         particle_spacing: s,
         container: Aabb::new(Vec3::ZERO, Vec3::new(0.2, 0.6, 0.2)),
         viscosity: 1.0,
-        ..FluidParams::default()
+        ..wcsph_defaults()
     };
     let block = Aabb::new(Vec3::ZERO, Vec3::new(0.2, 0.4, 0.2));
     let particles = fill_box(block, s);

@@ -23,9 +23,17 @@ struct SimParams {
     pointer_dir: vec3<f32>,
     pointer_strength: f32,  // m/s², > 0 pushes away from the ray, < 0 pulls
     substep_alpha: f32,     // where this sub-step ends inside the frame, (0, 1]
+    spacing: f32,
+    min_iterations: u32,    // DFSPH: each solve runs at least this many
+    max_neighbours: u32,    // DFSPH: slots per neighbour list
+    density_tolerance: f32, // DFSPH: mean (rho* - rho0) / rho0 to stop at
+    divergence_tolerance: f32, // DFSPH: mean (Drho/Dt) dt / rho0 to stop at
+    warm_density: f32,      // share of last sub-step's pressure to start from
+    warm_divergence: f32,
+    max_iterations: u32,    // DFSPH: the divergence solve runs at most this many
+    max_iterations_density: u32, // and the density solve this many
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
 }
 
 struct Collider {
@@ -227,31 +235,140 @@ fn collider_surface(c: Collider, p: vec3<f32>) -> Surface {
     return Surface(dist, quat_rotate(c.rotation, n_local));
 }
 
-// Density from the container walls and solid colliders, treated locally as
-// planes of rest fluid (a mirrored half-space), in units of rest density.
+// Density from the container walls and solid colliders, each treated
+// locally as a plane of rest fluid (a mirrored half-space), in units of rest
+// density. Walls combine as a union, 1 - prod(1 - phi_k), rather than a sum:
+// a sum counts the kernel volume beyond two walls twice, and overfilled the
+// box's edges by 9 % and its corners by 17 % on a rest lattice (union: 6 %
+// and 7 %; the 4 % at a flat wall is the lattice against the continuum).
 fn wall_density_fraction(p: vec3<f32>) -> f32 {
     let h = params.h;
     let lo = (p - params.box_min) / h;
     let hi = (params.box_max - p) / h;
-    var phi = wall_phi(lo.x) + wall_phi(lo.y) + wall_phi(lo.z)
-            + wall_phi(hi.x) + wall_phi(hi.y) + wall_phi(hi.z);
+    var empty = (1.0 - wall_phi(lo.x)) * (1.0 - wall_phi(lo.y)) * (1.0 - wall_phi(lo.z))
+              * (1.0 - wall_phi(hi.x)) * (1.0 - wall_phi(hi.y)) * (1.0 - wall_phi(hi.z));
     for (var c = 0u; c < params.num_colliders; c++) {
         let s = collider_surface(colliders[c], p);
-        phi += wall_phi(s.dist / h);
+        empty *= 1.0 - wall_phi(s.dist / h);
     }
-    return phi;
+    return 1.0 - empty;
 }
 
-// Gradient of the wall volume fraction (points into the walls).
-fn wall_density_gradient(p: vec3<f32>) -> vec3<f32> {
+// One wall's share of the gradient of the union: grad phi_k prod_{l != k}
+// (1 - phi_l) = grad phi_k * empty / (1 - phi_k); phi_k <= 1/2, so the
+// division is safe.
+fn wall_share(phi: f32, grad: vec3<f32>, empty: f32) -> vec3<f32> {
+    return grad * (empty / (1.0 - phi));
+}
+
+// The walls' gradients of the union, in the order of wall_density_fraction:
+// 6 container planes (they rest) then the colliders.
+struct WallTerms {
+    empty: f32,         // prod (1 - phi_k)
+    container: vec3<f32>, // sum of the container planes' shares
+}
+
+fn container_terms(p: vec3<f32>, colliders_empty: f32) -> WallTerms {
     let h = params.h;
     let lo = (p - params.box_min) / h;
     let hi = (params.box_max - p) / h;
     let k = 2.0 / h;
-    var g = k * vec3<f32>(wall_g(hi.x) - wall_g(lo.x), wall_g(hi.y) - wall_g(lo.y), wall_g(hi.z) - wall_g(lo.z));
+    var empty = colliders_empty;
+    var phis: array<f32, 6>;
+    for (var a = 0; a < 3; a++) {
+        phis[a] = wall_phi(lo[a]);
+        phis[a + 3] = wall_phi(hi[a]);
+        empty *= (1.0 - phis[a]) * (1.0 - phis[a + 3]);
+    }
+    var g = vec3<f32>(0.0);
+    for (var a = 0; a < 3; a++) {
+        var n = vec3<f32>(0.0);
+        n[a] = 1.0;
+        // grad phi points into the wall: -x for the low plane, +x for the high
+        g += wall_share(phis[a], -k * wall_g(lo[a]) * n, empty);
+        g += wall_share(phis[a + 3], k * wall_g(hi[a]) * n, empty);
+    }
+    return WallTerms(empty, g);
+}
+
+fn colliders_empty(p: vec3<f32>) -> f32 {
+    var empty = 1.0;
+    for (var c = 0u; c < params.num_colliders; c++) {
+        empty *= 1.0 - wall_phi(collider_surface(colliders[c], p).dist / params.h);
+    }
+    return empty;
+}
+
+// Gradient of the wall volume fraction (points into the walls).
+fn wall_density_gradient(p: vec3<f32>) -> vec3<f32> {
+    let t = container_terms(p, colliders_empty(p));
+    var g = t.container;
     for (var c = 0u; c < params.num_colliders; c++) {
         let s = collider_surface(colliders[c], p);
-        g -= k * wall_g(s.dist / h) * s.normal;
+        let delta = s.dist / params.h;
+        g += wall_share(wall_phi(delta), -2.0 / params.h * wall_g(delta) * s.normal, t.empty);
     }
     return g;
+}
+
+// Velocity after touching a solid with outward normal n moving at
+// wall_velocity: restitution on the normal part, friction on the tangential.
+fn collide(v: vec3<f32>, n: vec3<f32>, wall_velocity: vec3<f32>) -> vec3<f32> {
+    let rel = v - wall_velocity;
+    let vn = dot(rel, n);
+    if vn >= 0.0 {
+        return v; // already leaving the surface
+    }
+    let tangential = rel - vn * n;
+    return wall_velocity + (1.0 - params.friction) * tangential - params.restitution * vn * n;
+}
+
+// The hard constraints: colliders, then the container last, so whatever the
+// colliders did, nothing leaves the box. Returns the new position and velocity.
+struct Constrained {
+    p: vec3<f32>,
+    v: vec3<f32>,
+}
+
+fn constrain(p_in: vec3<f32>, v_in: vec3<f32>) -> Constrained {
+    var p = p_in;
+    var v = v_in;
+    for (var c = 0u; c < params.num_colliders; c++) {
+        let col = colliders[c];
+        let s = collider_surface(col, p);
+        if s.dist < 0.0 {
+            p -= s.dist * s.normal;
+            v = collide(v, s.normal, col.velocity);
+        }
+    }
+    for (var k = 0; k < 3; k++) {
+        if p[k] < params.box_min[k] {
+            p[k] = params.box_min[k];
+            var n = vec3<f32>(0.0);
+            n[k] = 1.0;
+            v = collide(v, n, vec3<f32>(0.0));
+        }
+        if p[k] > params.box_max[k] {
+            p[k] = params.box_max[k];
+            var n = vec3<f32>(0.0);
+            n[k] = -1.0;
+            v = collide(v, n, vec3<f32>(0.0));
+        }
+    }
+    return Constrained(p, v);
+}
+
+fn pointer_accel(p: vec3<f32>) -> vec3<f32> {
+    if params.pointer_strength == 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let rel = p - params.pointer_origin;
+    let along = max(dot(rel, params.pointer_dir), 0.0);
+    let radial = rel - along * params.pointer_dir;
+    let dist = length(radial);
+    if dist >= params.pointer_radius || dist < 1e-6 {
+        return vec3<f32>(0.0);
+    }
+    let falloff = 1.0 - dist / params.pointer_radius;
+    return params.pointer_strength * falloff * (radial / dist);
 }

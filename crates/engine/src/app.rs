@@ -127,6 +127,7 @@ impl Gfx {
         let backends = onde_sph::device::backends_from_env()?;
         let mut desc = wgpu::InstanceDescriptor::new_with_display_handle(Box::new(display));
         desc.backends = backends;
+        desc.flags = onde_sph::device::instance_flags(desc.flags);
         let instance = wgpu::Instance::new(desc);
         let surface = instance
             .create_surface(window.clone())

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use onde_sph::{Fluid, FluidError, FluidParams, Pointer, STAGES, StepReport};
+use onde_sph::{DFSPH_STAGES, Fluid, FluidError, FluidParams, Pointer, SolverStats, StepReport};
 
 use crate::camera::Camera;
 use crate::fluid_render::{ColorMode, FluidRenderer, FluidStyle};
@@ -64,8 +64,12 @@ pub struct FrameTimes {
     pub frame_ms: f32,
     /// CPU time to record the simulation's passes.
     pub record_ms: f32,
-    /// GPU time of one sub-step, per stage, where timestamps exist.
-    pub stages: Option<[f32; STAGES.len()]>,
+    /// GPU time of one sub-step, per stage ([`FrameTimes::stage_names`]),
+    /// where timestamps exist.
+    pub stages: Option<[f32; DFSPH_STAGES.len()]>,
+    pub stage_names: &'static [&'static str],
+    /// What the pressure solves of a recent frame did (DFSPH).
+    pub solver: Option<SolverStats>,
     /// GPU time of the engine's main render pass (entities and water).
     pub render_gpu_ms: Option<f32>,
     pub report: StepReport,
@@ -194,7 +198,13 @@ impl SphHook {
             return;
         };
         fluid.fetch_timings();
-        self.times.stages = fluid.stage_timings();
+        self.times.stage_names = fluid.stages();
+        self.times.stages = fluid.stage_timings().map(|ms| {
+            let mut a = [0.0; DFSPH_STAGES.len()];
+            a.iter_mut().zip(ms).for_each(|(a, m)| *a = m);
+            a
+        });
+        self.times.solver = fluid.solver_stats();
         self.times.render_gpu_ms = self.render_gpu_ms.get();
         self.colliders = scene.colliders();
         if let Err(e) = fluid.set_colliders(&self.colliders) {
@@ -219,7 +229,7 @@ impl SphHook {
             1.0 / 60.0
         } else {
             // at most `budget` sub-steps: the fluid runs slower than real time
-            let cap = self.budget as f32 * fluid.derived().max_dt;
+            let cap = self.budget as f32 * fluid.substep_bound(dt.clamp(0.0, MAX_FRAME_DT));
             dt.clamp(0.0, MAX_FRAME_DT).min(cap)
         };
         let t = Instant::now();

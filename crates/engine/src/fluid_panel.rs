@@ -2,7 +2,6 @@
 //! pause / step / reset, colour mode, pointer, level selector. Every slider
 //! is bounded to values that keep the simulation stable.
 
-use onde_sph::STAGES;
 
 use crate::fluid_hook::{
     GRAVITY_RANGE, POINTER_RADIUS_RANGE, POINTER_STRENGTH_RANGE, SPACING_RANGE, STIFFNESS_RANGE,
@@ -77,7 +76,7 @@ fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
             .default_open(false)
             .show(ui, |ui| {
                 egui::Grid::new("stages").num_columns(2).show(ui, |ui| {
-                    for (name, ms) in STAGES.iter().zip(stages) {
+                    for (name, ms) in t.stage_names.iter().zip(stages) {
                         ui.label(*name);
                         ui.label(format!("{ms:.3} ms"));
                         ui.end_row();

@@ -8,8 +8,13 @@ use rayon::prelude::*;
 use crate::fluid::{validate_colliders, validate_forces, validate_particles, validate_pointer};
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::kernel;
+use crate::cpu_dfsph::{self, Lists, SolveReport};
+use crate::gpu_types::MAX_NEIGHBOURS;
 use crate::params::substeps;
-use crate::{Collider, DerivedParams, FluidError, FluidParams, Particle, ParticleState, Pointer};
+use crate::{
+    Collider, DerivedParams, FluidError, FluidParams, Particle, ParticleState, Pointer, Solver,
+    SolverStats,
+};
 
 /// The internal arrays of the last sub-step, as [`crate::DebugState`] has them.
 #[derive(Clone, Debug, Default)]
@@ -19,6 +24,12 @@ pub struct CpuStages {
     pub cell_start: Vec<u32>,
     pub sorted_state: Vec<[f32; 2]>,
     pub sorted_accel: Vec<Vec3>,
+    /// DFSPH: the lists, (α, source, κ divergence, κ density) per slot, the
+    /// velocities after the density solve, and what each solve did.
+    pub neighbours: Vec<u32>,
+    pub sorted_solver: Vec<[f32; 4]>,
+    pub sorted_vel: Vec<Vec3>,
+    pub solves: [SolveReport; 2],
 }
 
 pub struct CpuFluid {
@@ -30,6 +41,10 @@ pub struct CpuFluid {
     colliders: Vec<Collider>,
     pointer: Option<Pointer>,
     time: f64,
+    /// DFSPH: κ of both solves per particle, for the warm start.
+    warm: Vec<[f32; 2]>,
+    /// DFSPH: what the last frame's solves did.
+    stats: SolverStats,
     /// Arrays of the last sub-step.
     pub stages: CpuStages,
 }
@@ -47,6 +62,14 @@ impl CpuFluid {
             colliders: Vec::new(),
             pointer: None,
             time: 0.0,
+            warm: vec![[0.0; 2]; particles.len()],
+            stats: SolverStats {
+                max_speed: particles
+                    .iter()
+                    .map(|p| p.velocity.length())
+                    .fold(0.0, f32::max),
+                ..Default::default()
+            },
             stages: CpuStages::default(),
         })
     }
@@ -56,6 +79,22 @@ impl CpuFluid {
     }
     pub fn time(&self) -> f64 {
         self.time
+    }
+    /// DFSPH: what the last frame's solves did (exact, no read-back lag).
+    pub fn solver_stats(&self) -> SolverStats {
+        self.stats
+    }
+
+    /// Sub-steps and their length for a frame of `dt`, as
+    /// [`crate::Fluid::substeps_for`] chooses them.
+    pub fn substeps_for(&self, dt: f32) -> (u32, f32) {
+        let bound = match self.params.solver {
+            Solver::Dfsph => self
+                .derived
+                .flow_dt(self.stats.max_speed + self.params.gravity.length() * dt.max(0.0)),
+            Solver::Wcsph => self.derived.max_dt,
+        };
+        substeps(dt, bound, self.params.max_substeps)
     }
 
     pub fn set_colliders(&mut self, colliders: &[Collider]) -> Result<(), FluidError> {
@@ -96,8 +135,18 @@ impl CpuFluid {
     /// One frame of `dt` seconds, split into sub-steps exactly as
     /// [`crate::Fluid::step`] splits it.
     pub fn step(&mut self, dt: f32) -> u32 {
-        let (count, sub_dt) = substeps(dt, self.derived.max_dt, self.params.max_substeps);
+        let (count, sub_dt) = self.substeps_for(dt);
         let gpu: Vec<GpuCollider> = self.colliders.iter().map(GpuCollider::from).collect();
+        let mut stats = SolverStats::default();
+        let (min, max) = (self.params.min_iterations, self.params.max_iterations);
+        let had = self.time > 0.0;
+        let recorded = [0, 1].map(|k| {
+            crate::fluid::iterations_to_record(
+                had.then_some(self.stats.max_iterations[k]),
+                min,
+                max,
+            )
+        });
         for s in 0..count {
             let mut sp = SimParams::new(
                 &self.params,
@@ -107,8 +156,27 @@ impl CpuFluid {
                 self.pointer,
             );
             sp.dt = sub_dt;
+            sp.max_speed = self.derived.speed_cap(sub_dt);
             sp.substep_alpha = (s + 1) as f32 / count as f32;
-            self.substep(&sp, &gpu);
+            sp.max_iterations = recorded[0];
+            sp.max_iterations_density = recorded[1];
+            match self.params.solver {
+                Solver::Wcsph => self.substep(&sp, &gpu),
+                Solver::Dfsph => {
+                    self.dfsph_substep(&sp, &gpu);
+                    stats.substeps += 1;
+                    for (k, r) in self.stages.solves.iter().enumerate() {
+                        stats.iterations[k] += r.iterations;
+                        stats.max_iterations[k] = stats.max_iterations[k].max(r.iterations);
+                        stats.max_error[k] = stats.max_error[k].max(r.error);
+                    }
+                    let fastest = self.vel.iter().map(|v| v.truncate().length());
+                    stats.max_speed = stats.max_speed.max(fastest.fold(0.0, f32::max));
+                }
+            }
+        }
+        if self.params.solver == Solver::Dfsph && count > 0 {
+            self.stats = stats;
         }
         for c in &mut self.colliders {
             c.prev_center = c.center;
@@ -116,6 +184,64 @@ impl CpuFluid {
         }
         self.time += (count as f32 * sub_dt) as f64;
         count
+    }
+
+    /// The DFSPH sub-step in the GPU's order: hash → sort → ranges →
+    /// reorder → neighbours → density (ρ, α) → divergence solve → viscosity
+    /// → density solve → integrate.
+    pub fn dfsph_substep(&mut self, sp: &SimParams, colliders: &[GpuCollider]) {
+        let keys = hash(sp, &self.pos);
+        let (keys, order) = sort_pairs(&keys);
+        let start = ranges(&keys, sp.grid_dims.iter().product());
+        let pos: Vec<Vec4> = order.iter().map(|&i| self.pos[i as usize]).collect();
+        let mut vel: Vec<Vec3> = order
+            .iter()
+            .map(|&i| self.vel[i as usize].truncate())
+            .collect();
+        let warm: Vec<[f32; 2]> = order.iter().map(|&i| self.warm[i as usize]).collect();
+        let ext: Vec<Vec3> = order.iter().map(|&i| self.ext[i as usize]).collect();
+        let grid = Grid {
+            sp,
+            start: &start,
+            pos: &pos,
+        };
+        let data = cpu_dfsph::neighbours(&grid, MAX_NEIGHBOURS);
+        let lists = Lists {
+            n: pos.len(),
+            data: &data,
+        };
+        let (mut state, alpha) = cpu_dfsph::density(sp, &pos, &lists, colliders);
+        let none = vec![Vec3::ZERO; pos.len()];
+        let (kappa_div, div) = cpu_dfsph::solve(
+            sp, 0, &pos, &mut vel, &none, &state, &alpha, &warm, &lists, colliders,
+        );
+        let accel = cpu_dfsph::viscosity(sp, &pos, &vel, &state, &ext, &lists);
+        let (kappa_dens, dens) = cpu_dfsph::solve(
+            sp, 1, &pos, &mut vel, &accel, &state, &alpha, &warm, &lists, colliders,
+        );
+        for (i, &id) in order.iter().enumerate() {
+            let id = id as usize;
+            let rho = state[i][0];
+            let pressure = (kappa_div[i] + kappa_dens[i]) * rho * rho;
+            state[i][1] = pressure;
+            let (p, v) = cpu_dfsph::integrate(sp, colliders, pos[i].truncate(), vel[i]);
+            self.pos[id] = p.extend(rho);
+            self.vel[id] = v.extend(pressure);
+            self.warm[id] = [kappa_div[i], kappa_dens[i]];
+        }
+        self.stages = CpuStages {
+            keys,
+            order,
+            cell_start: start,
+            sorted_state: state,
+            sorted_accel: accel,
+            sorted_solver: (0..pos.len())
+                .map(|i| [alpha[i], 0.0, kappa_div[i], kappa_dens[i]])
+                .collect(),
+            neighbours: data,
+            sorted_vel: vel,
+            solves: [div, dens],
+        };
     }
 
     /// hash → sort → ranges → reorder → density → forces → integrate.
@@ -157,6 +283,7 @@ impl CpuFluid {
             cell_start: start,
             sorted_state: state,
             sorted_accel: accel,
+            ..Default::default()
         };
     }
 }
@@ -293,7 +420,7 @@ pub fn forces(
 pub fn integrate(
     sp: &SimParams,
     colliders: &[GpuCollider],
-    mut p: Vec3,
+    p: Vec3,
     v: Vec3,
     accel: Vec3,
 ) -> (Vec3, Vec3) {
@@ -303,7 +430,12 @@ pub fn integrate(
     if speed > sp.max_speed {
         v *= sp.max_speed / speed;
     }
-    p += v * sp.dt;
+    constrain(sp, colliders, p + v * sp.dt, v)
+}
+
+/// `constrain` in `shaders/sph/common.wgsl`: colliders, then the container.
+pub fn constrain(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) -> (Vec3, Vec3) {
+    let (mut p, mut v) = (p, v);
     for c in colliders {
         let s = collider_surface(sp, c, p);
         if s.0 < 0.0 {
@@ -335,7 +467,7 @@ fn collide(sp: &SimParams, v: Vec3, n: Vec3, wall_velocity: Vec3) -> Vec3 {
     wall_velocity + (1.0 - sp.friction) * tangential - sp.restitution * vn * n
 }
 
-fn pointer_accel(sp: &SimParams, p: Vec3) -> Vec3 {
+pub fn pointer_accel(sp: &SimParams, p: Vec3) -> Vec3 {
     if sp.pointer_strength == 0.0 {
         return Vec3::ZERO;
     }
@@ -381,30 +513,64 @@ pub fn collider_surface(sp: &SimParams, c: &GpuCollider, p: Vec3) -> (f32, Vec3)
     (dist, rot * n_local)
 }
 
+/// `wall_density_fraction`: the walls as a union, 1 − Π(1 − φ_k).
 pub fn wall_density_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
     let lo = (p - v3(sp.box_min)) / sp.h;
     let hi = (v3(sp.box_max) - p) / sp.h;
-    let mut phi: f32 = (0..3)
-        .map(|k| kernel::wall_phi(lo[k]) + kernel::wall_phi(hi[k]))
-        .sum();
+    let mut empty: f32 = (0..3)
+        .map(|k| (1.0 - kernel::wall_phi(lo[k])) * (1.0 - kernel::wall_phi(hi[k])))
+        .product();
     for c in colliders {
-        phi += kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h);
+        empty *= 1.0 - kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h);
     }
-    phi
+    1.0 - empty
 }
 
-pub fn wall_density_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
+/// `wall_share`: one wall's part of the union's gradient.
+pub fn wall_share(phi: f32, grad: Vec3, empty: f32) -> Vec3 {
+    grad * (empty / (1.0 - phi))
+}
+
+fn colliders_empty(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
+    colliders
+        .iter()
+        .map(|c| 1.0 - kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h))
+        .product()
+}
+
+/// `container_terms`: Π(1 − φ_k) over every wall, and the container
+/// planes' part of the gradient.
+pub fn container_terms(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> (f32, Vec3) {
     let lo = (p - v3(sp.box_min)) / sp.h;
     let hi = (v3(sp.box_max) - p) / sp.h;
     let k = 2.0 / sp.h;
-    let mut g = k * Vec3::new(
-        kernel::wall_g(hi.x) - kernel::wall_g(lo.x),
-        kernel::wall_g(hi.y) - kernel::wall_g(lo.y),
-        kernel::wall_g(hi.z) - kernel::wall_g(lo.z),
-    );
+    let mut empty = colliders_empty(sp, colliders, p);
+    let mut phis = [0.0f32; 6];
+    for a in 0..3 {
+        phis[a] = kernel::wall_phi(lo[a]);
+        phis[a + 3] = kernel::wall_phi(hi[a]);
+        empty *= (1.0 - phis[a]) * (1.0 - phis[a + 3]);
+    }
+    let mut g = Vec3::ZERO;
+    for a in 0..3 {
+        let n = Vec3::AXES[a];
+        g += wall_share(phis[a], -k * kernel::wall_g(lo[a]) * n, empty);
+        g += wall_share(phis[a + 3], k * kernel::wall_g(hi[a]) * n, empty);
+    }
+    (empty, g)
+}
+
+/// The gradient of [`wall_density_fraction`] (points into the walls).
+pub fn wall_density_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
+    let (empty, mut g) = container_terms(sp, colliders, p);
     for c in colliders {
         let (dist, n) = collider_surface(sp, c, p);
-        g -= k * kernel::wall_g(dist / sp.h) * n;
+        let delta = dist / sp.h;
+        g += wall_share(
+            kernel::wall_phi(delta),
+            -2.0 / sp.h * kernel::wall_g(delta) * n,
+            empty,
+        );
     }
     g
 }

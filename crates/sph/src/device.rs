@@ -42,9 +42,18 @@ pub fn parse_backends(value: &str) -> Result<wgpu::Backends, FluidError> {
     })
 }
 
+/// wgpu's flags less the indirect-dispatch validation: it adds a compute
+/// dispatch before each indirect one, and the only indirect dispatches here
+/// are DFSPH's, whose counts `dfsph::warm_start` and `dfsph::solver_check`
+/// write within the dispatch limits.
+pub fn instance_flags(flags: wgpu::InstanceFlags) -> wgpu::InstanceFlags {
+    flags - wgpu::InstanceFlags::VALIDATION_INDIRECT_CALL
+}
+
 pub fn instance(backends: wgpu::Backends) -> wgpu::Instance {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = backends;
+    desc.flags = instance_flags(desc.flags);
     wgpu::Instance::new(desc)
 }
 

@@ -3,17 +3,20 @@
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
-use crate::gpu_types::{GpuCollider, SimParams};
+use crate::dfsph::{DFSPH_STAGES, DfsphPipelines};
+use crate::gpu_types::{GpuCollider, GpuSolverHead, MAX_NEIGHBOURS, SimParams};
 use crate::params::substeps;
 use crate::shaders::{self, compute_pipeline};
+use crate::solver_stats::{HEAD_BYTES, SolverStats, StatsReadback};
 use crate::sort::{self, RadixSort, SortBinding};
 use crate::timing::PassTimer;
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_COLLIDERS, MAX_SUBSTEPS, Particle,
-    ParticleState, Pointer,
+    ParticleState, Pointer, Solver,
 };
 
-/// The passes of one sub-step, in order; also the GPU timing labels.
+/// The passes of one WCSPH sub-step, in order; also the GPU timing labels.
+/// DFSPH's are [`DFSPH_STAGES`]; [`Fluid::stages`] gives the running one's.
 pub const STAGES: [&str; 7] = [
     "hash",
     "sort",
@@ -27,8 +30,9 @@ pub const STAGES: [&str; 7] = [
 const WG: u32 = 64;
 const SLOT: u64 = 256;
 const MAX_GROUPS_X: u32 = 65535;
-/// Storage buffers bound by the sph passes (`shaders/sph/common.wgsl`).
-const STORAGE_BINDINGS: u32 = 11;
+/// Storage buffers bound by the sph and dfsph passes (`shaders/sph/common.wgsl`,
+/// `shaders/dfsph/common.wgsl`); the solver's control passes bind one more.
+const STORAGE_BINDINGS: u32 = 15;
 
 /// Internal buffers of the last sub-step, read back for tests.
 #[derive(Clone, Debug, Default)]
@@ -39,8 +43,16 @@ pub struct DebugState {
     pub cell_start: Vec<u32>,
     /// (density, pressure) per sorted slot.
     pub sorted_state: Vec<[f32; 2]>,
-    /// Acceleration per sorted slot.
+    /// Acceleration per sorted slot (DFSPH: the non-pressure part).
     pub sorted_accel: Vec<[f32; 4]>,
+    /// DFSPH: neighbour counts then lists (see `shaders/dfsph/common.wgsl`).
+    pub neighbours: Vec<u32>,
+    /// DFSPH: alpha, source, kappa sums (divergence, density) per sorted slot.
+    pub sorted_solver: Vec<[f32; 4]>,
+    /// DFSPH: velocities per sorted slot after the last solve.
+    pub sorted_vel: Vec<[f32; 4]>,
+    /// DFSPH: the solver's frame statistics and control blocks.
+    pub solver_head: GpuSolverHead,
 }
 
 /// What one [`Fluid::step`] did.
@@ -66,6 +78,14 @@ struct Buffers {
     sorted_accel: wgpu::Buffer,
     cell_start: wgpu::Buffer,
     colliders: wgpu::Buffer,
+    /// DFSPH (16-byte stand-ins for WCSPH): per-particle warm start, the
+    /// neighbour lists, per-slot solver state, the solver's control block
+    /// and its indirect dispatch arguments.
+    warm: wgpu::Buffer,
+    neighbours: wgpu::Buffer,
+    sorted_solver: wgpu::Buffer,
+    solver: wgpu::Buffer,
+    args: wgpu::Buffer,
 }
 
 struct Pipelines {
@@ -94,6 +114,30 @@ pub struct Fluid {
     slot_cursor: u32,
     time: f64,
     timer: Option<PassTimer>,
+    dfsph: Option<Dfsph>,
+}
+
+/// The DFSPH path's pipelines, control bind group and statistics.
+struct Dfsph {
+    pipelines: DfsphPipelines,
+    ctl_group: wgpu::BindGroup,
+    stats: StatsReadback,
+    /// Largest speed the time step is chosen from: the last read-back one.
+    v_max: f32,
+    /// Iterations recorded per solve this frame: [divergence, density].
+    recorded: [u32; 2],
+}
+
+/// Iterations to record for a solve that recently needed `needed` at most
+/// (`None`: no read-back yet): twice that, at least 4 more, within
+/// `min + 1 ..= max`. A solve that used them all doubles the next frame's.
+/// On lavapipe an empty indirect dispatch still costs ~0.14 ms, so
+/// recording `max_iterations` every sub-step would cost more than the solve.
+pub(crate) fn iterations_to_record(needed: Option<u32>, min: u32, max: u32) -> u32 {
+    match needed {
+        Some(n) => (2 * n).max(n + 4).clamp((min + 1).min(max), max),
+        None => max,
+    }
 }
 
 /// Checks the input particles: finite and inside the container.
@@ -176,10 +220,20 @@ pub(crate) fn validate_forces(forces: &[Vec3], expected: usize) -> Result<(), Fl
 
 /// The most particles this device can hold.
 pub fn max_particles(limits: &wgpu::Limits) -> usize {
+    max_particles_for(limits, Solver::Wcsph)
+}
+
+/// The most particles this device can hold with `solver` (DFSPH's
+/// neighbour lists take 4 (1 + 64) bytes a particle).
+pub fn max_particles_for(limits: &wgpu::Limits, solver: Solver) -> usize {
+    let bytes = match solver {
+        Solver::Wcsph => 16,
+        Solver::Dfsph => 4 * (1 + MAX_NEIGHBOURS as u64),
+    };
     let per_buffer = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size)
-        / 16;
+        / bytes;
     (per_buffer as usize).min(sort::MAX_LEN as usize)
 }
 
@@ -208,7 +262,7 @@ impl Fluid {
         let derived = params.derive()?;
         validate_particles(&params, particles)?;
         let limits = device.limits();
-        let max = max_particles(&limits);
+        let max = max_particles_for(&limits, params.solver);
         if particles.len() > max {
             return Err(FluidError::TooManyParticles {
                 count: particles.len(),
@@ -217,7 +271,7 @@ impl Fluid {
         }
         check_limit(
             "max_storage_buffers_per_shader_stage",
-            STORAGE_BINDINGS as u64,
+            STORAGE_BINDINGS as u64 + 1,
             limits.max_storage_buffers_per_shader_stage as u64,
         )?;
         check_limit(
@@ -253,6 +307,14 @@ impl Fluid {
         let pos = vec4s(particles.iter().map(|p| (p.position, 0.0)));
         let vel = vec4s(particles.iter().map(|p| (p.velocity, 0.0)));
         let n64 = n as u64;
+        let df = params.solver == Solver::Dfsph;
+        if df {
+            check_limit(
+                "max_storage_buffer_binding_size",
+                4 * n64 * (1 + MAX_NEIGHBOURS as u64),
+                limits.max_storage_buffer_binding_size,
+            )?;
+        }
         let cells = derived.num_cells() as u64;
         // vertex usage lets a renderer draw straight from the particle buffers
         let drawable = wgpu::BufferUsages::VERTEX;
@@ -277,6 +339,23 @@ impl Fluid {
                 "sph::colliders",
                 (size_of::<GpuCollider>() * MAX_COLLIDERS) as u64,
             ),
+            warm: empty("dfsph::warm", if df { 16 * n64 } else { 16 }),
+            neighbours: empty(
+                "dfsph::neighbours",
+                if df {
+                    4 * n64 * (1 + MAX_NEIGHBOURS as u64)
+                } else {
+                    16
+                },
+            ),
+            sorted_solver: empty("dfsph::sorted_solver", if df { 16 * n64 } else { 16 }),
+            solver: empty("dfsph::solver", HEAD_BYTES + 4 * n64.div_ceil(WG as u64)),
+            args: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("dfsph::args"),
+                size: 32,
+                usage: storage | wgpu::BufferUsages::INDIRECT,
+                mapped_at_creation: false,
+            }),
         };
 
         let mut entries = vec![wgpu::BindGroupLayoutEntry {
@@ -318,6 +397,10 @@ impl Fluid {
             &b.sorted_accel,
             &b.cell_start,
             &b.colliders,
+            &b.warm,
+            &b.neighbours,
+            &b.sorted_solver,
+            &b.solver,
         ];
         let mut group_entries = vec![wgpu::BindGroupEntry {
             binding: 0,
@@ -355,6 +438,45 @@ impl Fluid {
             forces: pipe(&shaders::FORCES),
             integrate: pipe(&shaders::INTEGRATE),
         };
+        let dfsph = df.then(|| {
+            let ctl_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("dfsph::ctl"),
+                entries: &[wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: false },
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                }],
+            });
+            let ctl_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("dfsph::ctl"),
+                layout: &ctl_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffers.args.as_entire_binding(),
+                }],
+            });
+            let ctl_pipeline_layout =
+                device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("dfsph::ctl"),
+                    bind_group_layouts: &[Some(&layout), Some(&ctl_layout)],
+                    immediate_size: 0,
+                });
+            Dfsph {
+                pipelines: DfsphPipelines::new(device, &pipeline_layout, &ctl_pipeline_layout),
+                ctl_group,
+                stats: StatsReadback::new(device),
+                v_max: particles
+                    .iter()
+                    .map(|p| p.velocity.length())
+                    .fold(0.0, f32::max),
+                recorded: [params.max_iterations; 2],
+            }
+        });
         let mut sort = RadixSort::new(device, n);
         sort.prepare(queue, n, derived.key_bits());
         let sort_binding = sort.bind(device, &buffers.keys, &buffers.order);
@@ -373,7 +495,13 @@ impl Fluid {
             pointer: None,
             slot_cursor: 0,
             time: 0.0,
-            timer: PassTimer::new(device, queue, STAGES.len(), "sph::timestamps"),
+            timer: PassTimer::new(
+                device,
+                queue,
+                STAGES.len().max(DFSPH_STAGES.len()),
+                "sph::timestamps",
+            ),
+            dfsph,
         })
     }
 
@@ -420,6 +548,7 @@ impl Fluid {
             ),
             ("rest_density", p.rest_density == params.rest_density),
             ("container", p.container == params.container),
+            ("solver", p.solver == params.solver),
         ];
         if let Some((name, _)) = fixed.iter().find(|(_, same)| !same) {
             return Err(FluidError::NeedsRebuild { name });
@@ -457,9 +586,41 @@ impl Fluid {
         Ok(())
     }
 
-    /// Sub-steps `step(dt)` would take, and their length.
+    /// Sub-steps `step(dt)` would take, and their length: WCSPH's acoustic
+    /// bound, or DFSPH's λ s / v_max from the last read-back largest speed,
+    /// raised by what gravity can add in the frame.
     pub fn substeps_for(&self, dt: f32) -> (u32, f32) {
-        substeps(dt, self.derived.max_dt, self.params.max_substeps)
+        substeps(dt, self.substep_bound(dt), self.params.max_substeps)
+    }
+
+    /// The longest sub-step a frame of `dt` may take now (s).
+    pub fn substep_bound(&self, dt: f32) -> f32 {
+        match &self.dfsph {
+            Some(d) => self
+                .derived
+                .flow_dt(d.v_max + self.params.gravity.length() * dt.max(0.0)),
+            None => self.derived.max_dt,
+        }
+    }
+
+    /// The pass names of a sub-step of the running solver, in order.
+    pub fn stages(&self) -> &'static [&'static str] {
+        match self.dfsph {
+            Some(_) => &DFSPH_STAGES,
+            None => &STAGES,
+        }
+    }
+
+    /// What the solves of a recent frame did (DFSPH only), read back
+    /// without stalling; `None` until the first read-back arrives.
+    pub fn solver_stats(&self) -> Option<SolverStats> {
+        self.dfsph.as_ref()?.stats.latest()
+    }
+
+    /// DFSPH: iterations recorded per solve in the last frame, [divergence,
+    /// density]: the cap the solves ran under (at most `max_iterations`).
+    pub fn recorded_iterations(&self) -> Option<[u32; 2]> {
+        Some(self.dfsph.as_ref()?.recorded)
     }
 
     /// Records one frame of `dt` seconds into `encoder`: as many sub-steps
@@ -467,6 +628,16 @@ impl Fluid {
     /// [`STAGES`]. Submit the encoder before the next `step`'s uniforms
     /// would overwrite these (at most 64 sub-steps per submission).
     pub fn step(&mut self, encoder: &mut wgpu::CommandEncoder, dt: f32) -> StepReport {
+        if let Some(d) = &mut self.dfsph {
+            let stats = d.stats.latest();
+            if let Some(stats) = stats {
+                d.v_max = stats.max_speed;
+            }
+            let (min, max) = (self.params.min_iterations, self.params.max_iterations);
+            d.recorded = [0, 1].map(|k| {
+                iterations_to_record(stats.map(|s| s.max_iterations[k]), min, max)
+            });
+        }
         let (count, sub_dt) = self.substeps_for(dt);
         if count == 0 {
             return StepReport::default();
@@ -492,18 +663,33 @@ impl Fluid {
                 self.pointer,
             );
             sp.dt = sub_dt;
+            sp.max_speed = self.derived.speed_cap(sub_dt);
             sp.substep_alpha = (s + 1) as f32 / count as f32;
+            if let Some(d) = &self.dfsph {
+                sp.max_iterations = d.recorded[0];
+                sp.max_iterations_density = d.recorded[1];
+            }
             let at = (s as u64 * SLOT) as usize;
             bytes[at..at + size_of::<SimParams>()].copy_from_slice(bytemuck::bytes_of(&sp));
         }
         self.queue
             .write_buffer(&self.buffers.params, first as u64 * SLOT, &bytes);
         let timed = self.timer.as_ref().is_some_and(|t| t.can_time());
+        if self.dfsph.is_some() {
+            encoder.clear_buffer(&self.buffers.solver, 0, Some(32));
+        }
         for s in 0..count {
-            self.encode_substep(encoder, ((first + s) as u64 * SLOT) as u32, timed && s == 0);
+            let offset = ((first + s) as u64 * SLOT) as u32;
+            match &self.dfsph {
+                Some(d) => self.encode_dfsph_substep(encoder, d, offset, timed && s == 0),
+                None => self.encode_substep(encoder, offset, timed && s == 0),
+            }
         }
         if timed && let Some(timer) = &mut self.timer {
             timer.finish(encoder);
+        }
+        if let Some(d) = &mut self.dfsph {
+            d.stats.copy(encoder, &self.buffers.solver);
         }
         // colliders rest from now on unless moved again
         for c in &mut self.colliders {
@@ -552,12 +738,73 @@ impl Fluid {
         };
         let (x, y) = Self::groups(threads);
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some(STAGES[stage]),
+            label: Some(self.stages()[stage]),
             timestamp_writes: self.timestamps(timed, stage),
         });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.bind_group, &[offset]);
         pass.dispatch_workgroups(x, y, 1);
+    }
+
+    /// hash → sort → ranges → reorder → neighbours → density (ρ, α) →
+    /// divergence solve → viscosity (non-pressure forces) → density solve →
+    /// integrate. Each solve is one compute pass: its warm start, then
+    /// `max_iterations` × (error, check, update), the error and update
+    /// dispatched indirectly with counts the check sets to zero once the
+    /// error is met.
+    fn encode_dfsph_substep(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        d: &Dfsph,
+        offset: u32,
+        timed: bool,
+    ) {
+        let p = &self.pipelines;
+        let dp = &d.pipelines;
+        self.pass(encoder, 0, &p.hash, offset, timed);
+        self.sort
+            .encode(encoder, &self.sort_binding, self.timestamps(timed, 1));
+        self.pass(encoder, 2, &p.ranges, offset, timed);
+        self.pass(encoder, 3, &p.reorder, offset, timed);
+        self.pass(encoder, 4, &dp.neighbours, offset, timed);
+        self.pass(encoder, 5, &dp.density, offset, timed);
+        self.encode_solve(encoder, d, 0, 6, offset, timed);
+        self.pass(encoder, 7, &dp.viscosity, offset, timed);
+        self.encode_solve(encoder, d, 1, 8, offset, timed);
+        self.pass(encoder, 9, &dp.integrate, offset, timed);
+    }
+
+    fn encode_solve(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        d: &Dfsph,
+        solve: usize,
+        stage: usize,
+        offset: u32,
+        timed: bool,
+    ) {
+        let dp = &d.pipelines;
+        let (x, y) = Self::groups(self.n);
+        let args = 16 * solve as u64;
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(DFSPH_STAGES[stage]),
+            timestamp_writes: self.timestamps(timed, stage),
+        });
+        pass.set_bind_group(0, &self.bind_group, &[offset]);
+        pass.set_bind_group(1, &d.ctl_group, &[]);
+        pass.set_pipeline(&dp.warm_start[solve]);
+        pass.dispatch_workgroups(x, y, 1);
+        let iterations = d.recorded[solve];
+        for it in 0..=iterations {
+            pass.set_pipeline(&dp.error[solve]);
+            pass.dispatch_workgroups_indirect(&self.buffers.args, args);
+            pass.set_pipeline(&dp.check[solve]);
+            pass.dispatch_workgroups(1, 1, 1);
+            if it < iterations {
+                pass.set_pipeline(&dp.pressure_solve[solve]);
+                pass.dispatch_workgroups_indirect(&self.buffers.args, args);
+            }
+        }
     }
 
     /// hash → sort → ranges → reorder → density → forces → integrate.
@@ -573,17 +820,23 @@ impl Fluid {
         self.pass(encoder, 6, &p.integrate, offset, timed);
     }
 
-    /// Call after submitting a frame: starts reading its stage timings.
+    /// Call after submitting a frame: starts reading its stage timings and
+    /// solver statistics (DFSPH takes its next time step from them).
     pub fn fetch_timings(&mut self) {
         if let Some(t) = &mut self.timer {
             t.fetch();
         }
+        if let Some(d) = &mut self.dfsph {
+            d.stats.fetch();
+        }
     }
 
-    /// GPU milliseconds per stage ([`STAGES`] order) of one sub-step of a
-    /// recent frame; `None` where the adapter has no timestamp queries.
-    pub fn stage_timings(&self) -> Option<[f32; STAGES.len()]> {
-        self.timer.as_ref()?.latest()?.try_into().ok()
+    /// GPU milliseconds per stage ([`Fluid::stages`] order) of one sub-step
+    /// of a recent frame; `None` where the adapter has no timestamp queries.
+    pub fn stage_timings(&self) -> Option<Vec<f32>> {
+        let mut ms = self.timer.as_ref()?.latest()?;
+        ms.truncate(self.stages().len());
+        Some(ms)
     }
 
     /// Blocking read-back of every particle, in input order.
@@ -606,12 +859,17 @@ impl Fluid {
     /// the CPU twin stage by stage).
     pub fn read_debug(&self) -> Result<DebugState, FluidError> {
         let b = &self.buffers;
+        let head: Vec<u8> = self.read(&b.solver)?;
         Ok(DebugState {
             keys: self.read(&b.keys)?,
             order: self.read(&b.order)?,
             cell_start: self.read(&b.cell_start)?,
             sorted_state: self.read(&b.sorted_state)?,
             sorted_accel: self.read(&b.sorted_accel)?,
+            neighbours: self.read(&b.neighbours)?,
+            sorted_solver: self.read(&b.sorted_solver)?,
+            sorted_vel: self.read(&b.sorted_vel)?,
+            solver_head: bytemuck::pod_read_unaligned(&head[..HEAD_BYTES as usize]),
         })
     }
 

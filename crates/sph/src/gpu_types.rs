@@ -5,6 +5,19 @@ use bytemuck::{Pod, Zeroable};
 
 use crate::{Collider, ColliderShape, DerivedParams, FluidParams, Pointer};
 
+/// Neighbours a particle's list holds (DFSPH); a rest lattice has 32 within
+/// 2h = 2 spacings, 3 % compression adds 1.
+pub const MAX_NEIGHBOURS: u32 = 64;
+/// Share of the previous sub-step's pressure the density solve starts from
+/// (where the particle is at rest density or above). Measured on salva's dam
+/// break at 8 232 particles: 0 needs 8–11 density iterations a sub-step, 0.5
+/// needs 2–4, and 1.0 keeps re-applying the pressure of impacts that have
+/// ended, so the fluid gains energy (12 m/s before the wall impact, against
+/// 4 m/s free fall).
+pub const WARM_DENSITY: f32 = 0.5;
+/// Share of the previous sub-step's pressure the divergence solve starts from.
+pub const WARM_DIVERGENCE: f32 = 0.5;
+
 /// `SimParams` in `shaders/sph/common.wgsl`: one per sub-step.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
@@ -30,7 +43,16 @@ pub struct SimParams {
     pub pointer_dir: [f32; 3],
     pub pointer_strength: f32,
     pub substep_alpha: f32,
-    pub _pad: [u32; 3],
+    pub spacing: f32,
+    pub min_iterations: u32,
+    pub max_neighbours: u32,
+    pub density_tolerance: f32,
+    pub divergence_tolerance: f32,
+    pub warm_density: f32,
+    pub warm_divergence: f32,
+    pub max_iterations: u32,
+    pub max_iterations_density: u32,
+    pub _pad: [u32; 2],
 }
 
 impl SimParams {
@@ -69,7 +91,16 @@ impl SimParams {
             pointer_dir: pointer.direction.normalize_or_zero().to_array(),
             pointer_strength: pointer.strength,
             substep_alpha: 1.0,
-            _pad: [0; 3],
+            spacing: p.particle_spacing,
+            min_iterations: p.min_iterations,
+            max_neighbours: MAX_NEIGHBOURS,
+            density_tolerance: p.density_tolerance,
+            divergence_tolerance: p.divergence_tolerance,
+            warm_density: WARM_DENSITY,
+            warm_divergence: WARM_DIVERGENCE,
+            max_iterations: p.max_iterations,
+            max_iterations_density: p.max_iterations,
+            _pad: [0; 2],
         }
     }
 }
@@ -117,4 +148,35 @@ pub struct SortParams {
     pub shift: u32,
     pub num_tiles: u32,
     pub _pad: u32,
+}
+
+/// `FrameStats` in `shaders/dfsph/common.wgsl`: cleared at each step.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq, Default)]
+pub struct GpuFrameStats {
+    /// Bits of the largest speed (m/s) at the end of a sub-step.
+    pub vmax: u32,
+    pub substeps: u32,
+    pub iterations: [u32; 2],
+    pub max_iterations: [u32; 2],
+    pub max_error: [f32; 2],
+}
+
+/// `SolverCtl` in `shaders/dfsph/common.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq, Default)]
+pub struct GpuSolverCtl {
+    pub iterations: u32,
+    pub done: u32,
+    pub error: f32,
+    pub _pad: u32,
+}
+
+/// The fixed head of `Solver` in `shaders/dfsph/common.wgsl`; the
+/// per-workgroup error partials follow it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq, Default)]
+pub struct GpuSolverHead {
+    pub frame: GpuFrameStats,
+    pub ctl: [GpuSolverCtl; 2],
 }

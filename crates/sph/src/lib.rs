@@ -1,11 +1,13 @@
-//! Onde's SPH core: a weakly compressible fluid simulated in WGSL compute
-//! shaders on wgpu, with a plain Rust twin ([`cpu::CpuFluid`]) that runs the
+//! Onde's SPH core: an incompressible (DFSPH) or weakly compressible
+//! (WCSPH) fluid simulated in WGSL compute shaders on wgpu, with a plain Rust twin ([`cpu::CpuFluid`]) that runs the
 //! same step from the same parameters and checks every GPU stage in tests.
 //!
 //! One step, for each sub-step: hash → sort → ranges → reorder → density →
 //! forces → integrate (see `ARCHITECTURE.md`).
 
 pub mod cpu;
+pub mod cpu_dfsph;
+mod dfsph;
 pub mod device;
 mod error;
 pub mod export;
@@ -16,10 +18,17 @@ mod params;
 mod particle;
 pub mod setup;
 pub mod shaders;
+pub mod solver_stats;
 pub mod sort;
 pub mod timing;
 
 pub use error::FluidError;
-pub use fluid::{DebugState, Fluid, STAGES, StepReport, max_particles, read_buffer};
-pub use params::{Aabb, DerivedParams, FluidParams, MAX_CELLS, MAX_SUBSTEPS, substeps};
+pub use dfsph::DFSPH_STAGES;
+pub use fluid::{
+    DebugState, Fluid, STAGES, StepReport, max_particles, max_particles_for, read_buffer,
+};
+pub use solver_stats::SolverStats;
+pub use params::{
+    Aabb, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS, Solver, substeps,
+};
 pub use particle::{Collider, ColliderShape, MAX_COLLIDERS, Particle, ParticleState, Pointer};

@@ -6,6 +6,8 @@ use crate::{FluidError, kernel};
 
 /// Most sub-steps one `step` may take; the uniform buffer has a slot each.
 pub const MAX_SUBSTEPS: u32 = 64;
+/// Most iterations a DFSPH solve may be given.
+pub const MAX_ITERATIONS: u32 = 1000;
 /// Most grid cells: cell keys must sort in at most 24 bits (6 radix passes).
 pub const MAX_CELLS: u64 = 1 << 24;
 
@@ -26,6 +28,19 @@ impl Aabb {
     pub fn contains(&self, p: Vec3) -> bool {
         p.cmpge(self.min).all() && p.cmple(self.max).all()
     }
+}
+
+/// The pressure solver.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Solver {
+    /// Weakly compressible SPH, the seed's method: p = k(ρ − ρ0), an
+    /// acoustic time step λh/√k.
+    Wcsph,
+    /// Divergence-free SPH (Bender & Koschier 2015/2017): iterative
+    /// constant-density and divergence-free solves, a time step set by the
+    /// flow's speed.
+    #[default]
+    Dfsph,
 }
 
 /// Physical and numerical parameters of a fluid, in SI units.
@@ -50,8 +65,21 @@ pub struct FluidParams {
     pub restitution: f32,
     /// Fraction of tangential speed lost on contact with a solid, 0..=1.
     pub friction: f32,
-    /// Courant number λ in dt ≤ λ h / c.
+    /// Courant number λ: dt ≤ λ h / c for WCSPH, dt ≤ λ s / v_max for
+    /// DFSPH (s the spacing, v_max the fastest particle).
     pub cfl: f32,
+    /// Which pressure solver runs.
+    pub solver: Solver,
+    /// DFSPH: the constant-density solve stops once the mean predicted
+    /// compression (ρ* − ρ0)/ρ0 is below this (fraction; 0.0005 = 0.05 %).
+    pub density_tolerance: f32,
+    /// DFSPH: the divergence-free solve stops once the mean compression
+    /// rate times dt, (Dρ/Dt) dt / ρ0, is below this (fraction per step).
+    pub divergence_tolerance: f32,
+    /// DFSPH: iterations each solve runs at least.
+    pub min_iterations: u32,
+    /// DFSPH: iterations each solve runs at most.
+    pub max_iterations: u32,
     /// Upper bound on sub-steps per `step`; beyond it the fluid slows down
     /// (simulated time lags wall time) instead of taking unsafe steps.
     pub max_substeps: u32,
@@ -70,6 +98,11 @@ impl Default for FluidParams {
             restitution: 0.0,
             friction: 0.1,
             cfl: 0.4,
+            solver: Solver::Dfsph,
+            density_tolerance: 5e-4,
+            divergence_tolerance: 1e-3,
+            min_iterations: 2,
+            max_iterations: 100,
             max_substeps: 16,
         }
     }
@@ -85,11 +118,17 @@ pub struct DerivedParams {
     pub mass: f32,
     /// Speed of sound √k (m/s).
     pub sound_speed: f32,
-    /// Speed cap (m/s), = sound speed.
+    /// Speed cap (m/s): the sound speed for WCSPH; for DFSPH the cap is
+    /// per sub-step, one spacing per sub-step (see [`DerivedParams::speed_cap`]).
     pub max_speed: f32,
-    /// Largest stable sub-step (s): min of the acoustic CFL λh/c, the force
-    /// bound 0.25 √(h/|g|) and the viscous bound 0.125 h² ρ0 / η.
+    /// Largest stable sub-step (s): min of the force bound 0.25 √(h/|g|),
+    /// the viscous bound 0.125 h² ρ0 / η and, for WCSPH, the acoustic CFL
+    /// λh/c. DFSPH adds the flow's bound λ s / v_max each frame
+    /// ([`DerivedParams::flow_dt`]).
     pub max_dt: f32,
+    pub spacing: f32,
+    pub cfl: f32,
+    pub solver: Solver,
     /// Grid cell side, = kernel support 2h (m).
     pub cell_size: f32,
     pub grid_dims: UVec3,
@@ -98,6 +137,26 @@ pub struct DerivedParams {
 impl DerivedParams {
     pub fn num_cells(&self) -> u32 {
         self.grid_dims.x * self.grid_dims.y * self.grid_dims.z
+    }
+    /// DFSPH's sub-step bound for a fluid whose fastest particle moves at
+    /// `v_max`: λ s / v_max, within the force and viscous bounds.
+    pub fn flow_dt(&self, v_max: f32) -> f32 {
+        match self.solver {
+            Solver::Wcsph => self.max_dt,
+            Solver::Dfsph if v_max.is_finite() && v_max > 0.0 => {
+                (self.cfl * self.spacing / v_max).min(self.max_dt)
+            }
+            Solver::Dfsph => self.max_dt,
+        }
+    }
+    /// The speed cap for a sub-step of `dt`: WCSPH's sound speed, or for
+    /// DFSPH one spacing per sub-step (2.5 times the flow bound at λ = 0.4),
+    /// so a particle can never jump past a neighbour.
+    pub fn speed_cap(&self, dt: f32) -> f32 {
+        match self.solver {
+            Solver::Wcsph => self.max_speed,
+            Solver::Dfsph => self.spacing / dt.max(1e-9),
+        }
     }
     /// Bits in use by a cell key; the sort sorts only these.
     pub fn key_bits(&self) -> u32 {
@@ -161,6 +220,34 @@ impl FluidParams {
         check_range("restitution", self.restitution, 0.0, 1.0, "0 ..= 1")?;
         check_range("friction", self.friction, 0.0, 1.0, "0 ..= 1")?;
         check_range("cfl", self.cfl, 0.01, 1.0, "0.01 ..= 1")?;
+        check_range(
+            "density_tolerance",
+            self.density_tolerance,
+            1e-6,
+            0.1,
+            "0.000001 ..= 0.1 (fraction of ρ0)",
+        )?;
+        check_range(
+            "divergence_tolerance",
+            self.divergence_tolerance,
+            1e-6,
+            0.1,
+            "0.000001 ..= 0.1 (fraction of ρ0 per step)",
+        )?;
+        if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
+            return Err(FluidError::InvalidParameter {
+                name: "max_iterations",
+                value: self.max_iterations.to_string(),
+                allowed: "1 ..= 1000",
+            });
+        }
+        if !(1..=self.max_iterations).contains(&self.min_iterations) {
+            return Err(FluidError::InvalidParameter {
+                name: "min_iterations",
+                value: self.min_iterations.to_string(),
+                allowed: "1 ..= max_iterations",
+            });
+        }
         if !(1..=MAX_SUBSTEPS).contains(&self.max_substeps) {
             return Err(FluidError::InvalidParameter {
                 name: "max_substeps",
@@ -186,7 +273,13 @@ impl FluidParams {
         let h = s * self.smoothing_ratio;
         let mass = self.rest_density / kernel::lattice_sum(s, h);
         let c = self.stiffness.sqrt();
-        let mut max_dt = self.cfl * h / c;
+        let mut max_dt = match self.solver {
+            Solver::Wcsph => self.cfl * h / c,
+            // no acoustic bound, but the solves predict the density to first
+            // order in dt: at 1/60 s a dam break read 0.14 % mean
+            // compression after its first sub-steps, at 5 ms 0.04 %
+            Solver::Dfsph => 0.005,
+        };
         let g = self.gravity.length();
         if g > 0.0 {
             max_dt = max_dt.min(0.25 * (h / g).sqrt());
@@ -200,6 +293,9 @@ impl FluidParams {
             sound_speed: c,
             max_speed: c,
             max_dt,
+            spacing: s,
+            cfl: self.cfl,
+            solver: self.solver,
             cell_size: 2.0 * h,
             grid_dims: grid_dims(&self.container, 2.0 * h),
         })

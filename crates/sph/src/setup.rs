@@ -61,3 +61,20 @@ pub fn spacing_for_count(blocks: &[Aabb], n: usize) -> f32 {
         .sum();
     (volume / n.max(1) as f32).cbrt()
 }
+
+/// salva3d's dam break, the scene its benchmarks and ours share: a tank
+/// 1.6 × 0.8 × 0.6 m, a column 0.4 m wide and 0.8 m tall over the full
+/// depth at the left wall, `cells` particles across the column's width
+/// (14: 8 232 particles, 22: 31 944).
+pub fn salva_dam_break(cells: u32) -> (FluidParams, Vec<Particle>) {
+    let spacing = 0.4 / cells as f32;
+    let params = FluidParams {
+        particle_spacing: spacing,
+        container: Aabb::new(Vec3::ZERO, Vec3::new(1.6, 0.8, 0.6)),
+        max_substeps: 64,
+        ..FluidParams::default()
+    };
+    // a hair inside the block so float rounding cannot drop a layer
+    let block = Aabb::new(Vec3::ZERO, Vec3::new(0.4, 0.8, 0.6) + 1e-4 * spacing);
+    (params, fill_box(block, spacing))
+}

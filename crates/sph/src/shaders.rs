@@ -14,6 +14,18 @@ macro_rules! shader {
 
 pub const SPH_COMMON: &str = shader!("sph/common.wgsl");
 pub const SORT_COMMON: &str = shader!("sort/common.wgsl");
+/// The DFSPH kernels' prelude: sph's, then the neighbour lists and solver.
+pub const DFSPH_COMMON: &str = concat!(
+    shader!("sph/common.wgsl"),
+    "\n",
+    shader!("dfsph/common.wgsl")
+);
+/// Shared files and what each must be composed as to stand alone.
+pub const PRELUDES: &[(&str, &str)] = &[
+    ("sph/common.wgsl", SPH_COMMON),
+    ("sort/common.wgsl", SORT_COMMON),
+    ("dfsph/common.wgsl", DFSPH_COMMON),
+];
 
 /// A compute kernel: its pipeline label, its file under `shaders/`, the
 /// shared prelude it is compiled with, and its own source.
@@ -48,6 +60,26 @@ pub const REORDER: Kernel = kernel!("sph::reorder", "sph/reorder.wgsl", SPH_COMM
 pub const DENSITY: Kernel = kernel!("sph::density", "sph/density.wgsl", SPH_COMMON);
 pub const FORCES: Kernel = kernel!("sph::forces", "sph/forces.wgsl", SPH_COMMON);
 pub const INTEGRATE: Kernel = kernel!("sph::integrate", "sph/integrate.wgsl", SPH_COMMON);
+pub const NEIGHBOURS: Kernel = kernel!("sph::neighbours", "sph/neighbours.wgsl", DFSPH_COMMON);
+pub const DF_DENSITY: Kernel = kernel!("dfsph::density", "dfsph/density.wgsl", DFSPH_COMMON);
+pub const DF_WARM_START: Kernel =
+    kernel!("dfsph::warm_start", "dfsph/warm_start.wgsl", DFSPH_COMMON);
+pub const DF_DIVERGENCE_ERROR: Kernel = kernel!(
+    "dfsph::divergence_error",
+    "dfsph/divergence_error.wgsl",
+    DFSPH_COMMON
+);
+pub const DF_DENSITY_ERROR: Kernel =
+    kernel!("dfsph::density_error", "dfsph/density_error.wgsl", DFSPH_COMMON);
+pub const DF_SOLVER_CHECK: Kernel =
+    kernel!("dfsph::solver_check", "dfsph/solver_check.wgsl", DFSPH_COMMON);
+pub const DF_PRESSURE_SOLVE: Kernel = kernel!(
+    "dfsph::pressure_solve",
+    "dfsph/pressure_solve.wgsl",
+    DFSPH_COMMON
+);
+pub const DF_VISCOSITY: Kernel = kernel!("dfsph::viscosity", "dfsph/viscosity.wgsl", DFSPH_COMMON);
+pub const DF_INTEGRATE: Kernel = kernel!("dfsph::integrate", "dfsph/integrate.wgsl", DFSPH_COMMON);
 pub const SORT_COUNT: Kernel = kernel!("sort::count", "sort/count.wgsl", SORT_COMMON);
 pub const SORT_SCAN: Kernel = kernel!("sort::scan", "sort/scan.wgsl", SORT_COMMON);
 pub const SORT_SCATTER: Kernel = kernel!("sort::scatter", "sort/scatter.wgsl", SORT_COMMON);
@@ -60,6 +92,15 @@ pub const ALL: &[Kernel] = &[
     DENSITY,
     FORCES,
     INTEGRATE,
+    NEIGHBOURS,
+    DF_DENSITY,
+    DF_WARM_START,
+    DF_DIVERGENCE_ERROR,
+    DF_DENSITY_ERROR,
+    DF_SOLVER_CHECK,
+    DF_PRESSURE_SOLVE,
+    DF_VISCOSITY,
+    DF_INTEGRATE,
     SORT_COUNT,
     SORT_SCAN,
     SORT_SCATTER,
@@ -70,6 +111,16 @@ pub(crate) fn compute_pipeline(
     layout: &wgpu::PipelineLayout,
     kernel: &Kernel,
 ) -> wgpu::ComputePipeline {
+    compute_pipeline_with(device, layout, kernel, &[])
+}
+
+/// A pipeline with values for the kernel's `override` constants.
+pub(crate) fn compute_pipeline_with(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    kernel: &Kernel,
+    constants: &[(&str, f64)],
+) -> wgpu::ComputePipeline {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(kernel.label),
         source: wgpu::ShaderSource::Wgsl(kernel.composed().into()),
@@ -79,7 +130,10 @@ pub(crate) fn compute_pipeline(
         layout: Some(layout),
         module: &module,
         entry_point: Some("main"),
-        compilation_options: Default::default(),
+        compilation_options: wgpu::PipelineCompilationOptions {
+            constants,
+            ..Default::default()
+        },
         cache: None,
     })
 }

@@ -1,0 +1,353 @@
+//! The CPU twin of the DFSPH passes (`shaders/dfsph/`, `sph/neighbours`):
+//! the same arithmetic, pass by pass, in f32 with rayon, from the same
+//! [`SimParams`]. [`crate::cpu::CpuFluid`] runs them in the GPU's order.
+
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
+
+use crate::cpu::{
+    Grid, constrain, container_terms, pointer_accel, wall_density_fraction, wall_density_gradient,
+    wall_share,
+};
+use crate::gpu_types::{GpuCollider, SimParams};
+use crate::kernel;
+
+/// `FULL_FRACTION` in `shaders/dfsph/common.wgsl`.
+pub const FULL_FRACTION: f32 = 0.8;
+
+fn v3(a: [f32; 3]) -> Vec3 {
+    Vec3::from_array(a)
+}
+
+/// Neighbour lists in the GPU's layout: counts in [0, N), the k-th
+/// neighbour of slot i at N (1 + k) + i.
+pub struct Lists<'a> {
+    pub n: usize,
+    pub data: &'a [u32],
+}
+
+impl Lists<'_> {
+    pub fn count(&self, i: usize) -> usize {
+        self.data[i] as usize
+    }
+    pub fn get(&self, i: usize, k: usize) -> usize {
+        self.data[self.n * (1 + k) + i] as usize
+    }
+    fn each(&self, i: usize, mut f: impl FnMut(usize)) {
+        (0..self.count(i)).for_each(|k| f(self.get(i, k)));
+    }
+}
+
+/// `sph::neighbours`.
+pub fn neighbours(grid: &Grid, max: u32) -> Vec<u32> {
+    let n = grid.pos.len();
+    let h = grid.sp.h;
+    let lists: Vec<Vec<u32>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let p = grid.pos[i].truncate();
+            let mut list = Vec::new();
+            grid.for_neighbours(p, |j| {
+                let r2 = (p - grid.pos[j].truncate()).length_squared();
+                if j != i && r2 < 4.0 * h * h && list.len() < max as usize {
+                    list.push(j as u32);
+                }
+            });
+            list
+        })
+        .collect();
+    let mut data = vec![0u32; n * (1 + max as usize)];
+    for (i, list) in lists.iter().enumerate() {
+        data[i] = list.len() as u32;
+        for (k, &j) in list.iter().enumerate() {
+            data[n * (1 + k) + i] = j;
+        }
+    }
+    data
+}
+
+/// `grad_w` in `shaders/dfsph/common.wgsl`.
+pub fn grad_w(sp: &SimParams, d: Vec3) -> Vec3 {
+    let r = d.length();
+    if r <= 1e-9 * sp.h {
+        return Vec3::ZERO;
+    }
+    kernel::dw(r, sp.h) / r * d
+}
+
+/// `wall_rate` in `shaders/dfsph/common.wgsl`.
+pub fn wall_rate(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) -> f32 {
+    let (empty, g) = container_terms(sp, colliders, p);
+    let mut rate = v.dot(g);
+    for c in colliders {
+        let (dist, n) = crate::cpu::collider_surface(sp, c, p);
+        let delta = dist / sp.h;
+        let g = wall_share(
+            kernel::wall_phi(delta),
+            -2.0 / sp.h * kernel::wall_g(delta) * n,
+            empty,
+        );
+        rate += (v - v3(c.velocity)).dot(g);
+    }
+    sp.rest_density * rate
+}
+
+/// `dfsph::density`: (ρ, 0) per sorted slot, and α.
+pub fn density(
+    sp: &SimParams,
+    pos: &[Vec4],
+    lists: &Lists,
+    colliders: &[GpuCollider],
+) -> (Vec<[f32; 2]>, Vec<f32>) {
+    let (h, m) = (sp.h, sp.mass);
+    (0..pos.len())
+        .into_par_iter()
+        .map(|i| {
+            let p = pos[i].truncate();
+            let mut sum = kernel::w(0.0, h);
+            let mut grad_sum = Vec3::ZERO;
+            let mut grad_sq = 0.0;
+            lists.each(i, |j| {
+                let d = p - pos[j].truncate();
+                sum += kernel::w(d.length(), h);
+                let g = m * grad_w(sp, d);
+                grad_sum += g;
+                grad_sq += g.dot(g);
+            });
+            let rho = m * sum + sp.rest_density * wall_density_fraction(sp, colliders, p);
+            grad_sum += sp.rest_density * wall_density_gradient(sp, colliders, p);
+            let denom = grad_sum.dot(grad_sum) + grad_sq;
+            let floor = 1e-6 * (sp.rest_density / h) * (sp.rest_density / h);
+            let alpha = if denom > floor { 1.0 / denom } else { 0.0 };
+            ([rho, 0.0], alpha)
+        })
+        .unzip()
+}
+
+/// Velocity change of slot i from the pressures `kappa` (p / ρ²):
+/// −dt (Σ_j m (κ_i + κ_j) ∇K_ij + κ_i ρ0 ∇φ_i).
+fn pressure_dv(
+    sp: &SimParams,
+    pos: &[Vec4],
+    lists: &Lists,
+    colliders: &[GpuCollider],
+    i: usize,
+    kappa: impl Fn(usize) -> f32,
+) -> Vec3 {
+    let p = pos[i].truncate();
+    let k_i = kappa(i);
+    let mut dv = Vec3::ZERO;
+    lists.each(i, |j| {
+        dv -= sp.mass * (k_i + kappa(j)) * grad_w(sp, p - pos[j].truncate());
+    });
+    dv -= k_i * sp.rest_density * wall_density_gradient(sp, colliders, p);
+    sp.dt * dv
+}
+
+/// `dfsph::warm_start` for `solve` (0 divergence, 1 density): returns the
+/// kappa each slot starts from; `warm` is per sorted slot.
+#[allow(clippy::too_many_arguments)]
+pub fn warm_start(
+    sp: &SimParams,
+    solve: usize,
+    pos: &[Vec4],
+    vel: &mut [Vec3],
+    accel: &[Vec3],
+    state: &[[f32; 2]],
+    warm: &[[f32; 2]],
+    lists: &Lists,
+    colliders: &[GpuCollider],
+) -> Vec<f32> {
+    let share = if solve == 1 {
+        sp.warm_density
+    } else {
+        sp.warm_divergence
+    };
+    // only particles at rest density or above (divergence: with enough
+    // neighbours) start from their old pressure
+    let threshold = if solve == 1 { 1.0 } else { FULL_FRACTION };
+    let kappa = |i: usize| {
+        if state[i][0] >= threshold * sp.rest_density {
+            share * warm[i][solve]
+        } else {
+            0.0
+        }
+    };
+    let updated: Vec<Vec3> = (0..pos.len())
+        .into_par_iter()
+        .map(|i| {
+            let v = if solve == 1 {
+                vel[i] + sp.dt * accel[i]
+            } else {
+                vel[i]
+            };
+            v + pressure_dv(sp, pos, lists, colliders, i, kappa)
+        })
+        .collect();
+    vel.copy_from_slice(&updated);
+    (0..pos.len()).map(kappa).collect()
+}
+
+/// The compression rate D ρ_i / Dt of the velocities `vel`.
+fn rate(
+    sp: &SimParams,
+    pos: &[Vec4],
+    vel: &[Vec3],
+    lists: &Lists,
+    colliders: &[GpuCollider],
+    i: usize,
+) -> f32 {
+    let p = pos[i].truncate();
+    let v = vel[i];
+    let mut rate = wall_rate(sp, colliders, p, v);
+    lists.each(i, |j| {
+        rate += sp.mass * (v - vel[j]).dot(grad_w(sp, p - pos[j].truncate()));
+    });
+    rate
+}
+
+/// `dfsph::divergence_error` (solve 0) or `dfsph::density_error` (solve 1):
+/// this iteration's κ per slot and the mean error.
+#[allow(clippy::too_many_arguments)]
+pub fn error(
+    sp: &SimParams,
+    solve: usize,
+    pos: &[Vec4],
+    vel: &[Vec3],
+    state: &[[f32; 2]],
+    alpha: &[f32],
+    lists: &Lists,
+    colliders: &[GpuCollider],
+) -> (Vec<f32>, f32) {
+    let (src, err): (Vec<f32>, Vec<f32>) = (0..pos.len())
+        .into_par_iter()
+        .map(|i| {
+            let r = rate(sp, pos, vel, lists, colliders, i);
+            if solve == 0 {
+                let full = state[i][0] >= FULL_FRACTION * sp.rest_density;
+                let r = if full { r.max(0.0) } else { 0.0 };
+                (alpha[i] * r / sp.dt, r * sp.dt / sp.rest_density)
+            } else {
+                let excess = (state[i][0] + sp.dt * r - sp.rest_density).max(0.0);
+                (alpha[i] * excess / (sp.dt * sp.dt), excess / sp.rest_density)
+            }
+        })
+        .unzip();
+    let total: f64 = err.iter().map(|&e| e as f64).sum();
+    (src, (total / pos.len() as f64) as f32)
+}
+
+/// `dfsph::pressure_solve`: one iteration with the error pass's κ; adds
+/// each κ_i to `kappa_sum`.
+pub fn pressure_solve(
+    sp: &SimParams,
+    pos: &[Vec4],
+    vel: &mut [Vec3],
+    kappa: &[f32],
+    kappa_sum: &mut [f32],
+    lists: &Lists,
+    colliders: &[GpuCollider],
+) {
+    let kappa = |i: usize| kappa[i];
+    let dv: Vec<Vec3> = (0..pos.len())
+        .into_par_iter()
+        .map(|i| pressure_dv(sp, pos, lists, colliders, i, kappa))
+        .collect();
+    for i in 0..pos.len() {
+        vel[i] += dv[i];
+        kappa_sum[i] += kappa(i);
+    }
+}
+
+/// What one solve did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveReport {
+    pub iterations: u32,
+    /// Mean error at the last check (fraction).
+    pub error: f32,
+}
+
+/// A whole solve, with `dfsph::solver_check`'s stopping rule: returns the
+/// κ sums per slot and what it did.
+#[allow(clippy::too_many_arguments)]
+pub fn solve(
+    sp: &SimParams,
+    solve: usize,
+    pos: &[Vec4],
+    vel: &mut [Vec3],
+    accel: &[Vec3],
+    state: &[[f32; 2]],
+    alpha: &[f32],
+    warm: &[[f32; 2]],
+    lists: &Lists,
+    colliders: &[GpuCollider],
+) -> (Vec<f32>, SolveReport) {
+    let mut kappa_sum = warm_start(sp, solve, pos, vel, accel, state, warm, lists, colliders);
+    let tol = if solve == 1 {
+        sp.density_tolerance
+    } else {
+        sp.divergence_tolerance
+    };
+    let mut iterations = 0;
+    loop {
+        let (kappa, err) = error(sp, solve, pos, vel, state, alpha, lists, colliders);
+        let converged = iterations >= sp.min_iterations && err <= tol;
+        let cap = if solve == 1 {
+            sp.max_iterations_density
+        } else {
+            sp.max_iterations
+        };
+        if converged || iterations >= cap {
+            return (
+                kappa_sum,
+                SolveReport {
+                    iterations,
+                    error: err,
+                },
+            );
+        }
+        iterations += 1;
+        pressure_solve(sp, pos, vel, &kappa, &mut kappa_sum, lists, colliders);
+    }
+}
+
+/// `dfsph::viscosity`: the non-pressure accelerations (external forces are
+/// given per sorted slot, in N).
+pub fn viscosity(
+    sp: &SimParams,
+    pos: &[Vec4],
+    vel: &[Vec3],
+    state: &[[f32; 2]],
+    ext: &[Vec3],
+    lists: &Lists,
+) -> Vec<Vec3> {
+    (0..pos.len())
+        .into_par_iter()
+        .map(|i| {
+            let p = pos[i].truncate();
+            let v = vel[i];
+            let mut f = Vec3::ZERO;
+            lists.each(i, |j| {
+                let r = (p - pos[j].truncate()).length();
+                if r > 0.0 {
+                    f += (vel[j] - v) / state[j][0] * kernel::lap(r, sp.h);
+                }
+            });
+            sp.mass * sp.viscosity * f / state[i][0]
+                + v3(sp.gravity)
+                + ext[i] / sp.mass
+                + pointer_accel(sp, p)
+        })
+        .collect()
+}
+
+/// `dfsph::integrate` for one slot: position and velocity after the speed
+/// cap and the constraints.
+pub fn integrate(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) -> (Vec3, Vec3) {
+    let mut v = v;
+    let s = v.length();
+    if s > sp.max_speed {
+        v *= sp.max_speed / s;
+    }
+    constrain(sp, colliders, p + v * sp.dt, v)
+}

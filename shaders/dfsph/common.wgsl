@@ -1,0 +1,78 @@
+// Shared by the dfsph::* kernels and sph::neighbours, composed after
+// sph/common.wgsl: the neighbour lists, the solver's per-particle state and
+// its GPU-side control block. Mirrors crates/sph/src/cpu_dfsph.rs.
+
+// Largest speed and iteration counts of the frame, cleared at each step.
+struct FrameStats {
+    vmax: atomic<u32>,              // f32 bits; a speed >= 0 orders like its bits
+    substeps: u32,
+    iterations: array<u32, 2>,      // summed over the frame; 0 divergence, 1 density
+    max_iterations: array<u32, 2>,  // most in one sub-step
+    max_error: array<f32, 2>,       // largest error a solve stopped at
+}
+
+// One per solve, reset by its warm start.
+struct SolverCtl {
+    iterations: u32,
+    done: u32,
+    error: f32,                     // mean error at the last check
+    _pad: u32,
+}
+
+struct Solver {
+    frame: FrameStats,
+    ctl: array<SolverCtl, 2>,
+    partials: array<f32>,           // one error sum per workgroup of an error pass
+}
+
+@group(0) @binding(12) var<storage, read_write> warm: array<vec4<f32>>;          // per particle: kappa divergence, kappa density
+// counts in [0, N); the k-th neighbour of slot i at N (1 + k) + i, so a
+// workgroup's reads of the k-th neighbours are contiguous
+@group(0) @binding(13) var<storage, read_write> neighbours: array<u32>;
+@group(0) @binding(14) var<storage, read_write> sorted_solver: array<vec4<f32>>; // alpha, this iteration's kappa, kappa sums (divergence, density)
+@group(0) @binding(15) var<storage, read_write> solver: Solver;
+
+fn neighbour_count(i: u32) -> u32 {
+    return neighbours[i];
+}
+
+fn neighbour(i: u32, k: u32) -> u32 {
+    return neighbours[params.num_particles * (1u + k) + i];
+}
+
+// Gradient of K(|d|) with respect to x_i, d = x_i - x_j (zero at d = 0).
+fn grad_w(d: vec3<f32>) -> vec3<f32> {
+    let r = length(d);
+    if r <= 1e-9 * params.h {
+        return vec3<f32>(0.0);
+    }
+    return kernel_dw(r, params.h) / r * d;
+}
+
+// The walls' share of D rho_i / Dt: rho0 sum_k (v_i - v_k) . grad phi_k
+// (each wall's share of the union's gradient), with each wall's velocity:
+// the container rests, colliders move.
+fn wall_rate(p: vec3<f32>, v: vec3<f32>) -> f32 {
+    let t = container_terms(p, colliders_empty(p));
+    var rate = dot(v, t.container);
+    for (var c = 0u; c < params.num_colliders; c++) {
+        let col = colliders[c];
+        let s = collider_surface(col, p);
+        let delta = s.dist / params.h;
+        let g = wall_share(wall_phi(delta), -2.0 / params.h * wall_g(delta) * s.normal, t.empty);
+        rate += dot(v - col.velocity, g);
+    }
+    return params.rest_density * rate;
+}
+
+// A particle with too few neighbours (a splash, the free surface) gets no
+// divergence solve: its velocity divergence is not meaningful there.
+const FULL_FRACTION: f32 = 0.8;
+
+fn workgroup_index(wid: vec3<u32>, nwg: vec3<u32>) -> u32 {
+    return wid.x + wid.y * nwg.x;
+}
+
+fn error_groups() -> u32 {
+    return (params.num_particles + WG - 1u) / WG;
+}

@@ -1,0 +1,33 @@
+// dfsph::density — rho_i (the particle, its neighbours and the walls' share)
+// and the DFSPH factor alpha_i = 1 / (|sum_j m grad K_ij + rho0 grad phi_i|^2
+// + sum_j |m grad K_ij|^2): how much rho_i answers a pressure of its own.
+// The walls rest, so they enter the first sum only.
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = particle_index(gid, nwg);
+    if i >= params.num_particles {
+        return;
+    }
+    let p = sorted_pos[i].xyz;
+    let h = params.h;
+    let m = params.mass;
+    var sum = kernel_w(0.0, h);
+    var grad_sum = vec3<f32>(0.0);
+    var grad_sq = 0.0;
+    let count = neighbour_count(i);
+    for (var k = 0u; k < count; k++) {
+        let d = p - sorted_pos[neighbour(i, k)].xyz;
+        sum += kernel_w(length(d), h);
+        let g = m * grad_w(d);
+        grad_sum += g;
+        grad_sq += dot(g, g);
+    }
+    let rho = m * sum + params.rest_density * wall_density_fraction(p);
+    grad_sum += params.rest_density * wall_density_gradient(p);
+    let denom = dot(grad_sum, grad_sum) + grad_sq;
+    let floor = 1e-6 * (params.rest_density / h) * (params.rest_density / h);
+    let alpha = select(0.0, 1.0 / denom, denom > floor);
+    sorted_state[i] = vec2<f32>(rho, 0.0);
+    sorted_solver[i] = vec4<f32>(alpha, 0.0, 0.0, 0.0);
+}

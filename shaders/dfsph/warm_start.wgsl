@@ -1,0 +1,52 @@
+// dfsph::warm_start — starts a solve (SOLVER 0: divergence, 1: density)
+// from a share of the pressure the particle ended its last sub-step with,
+// and resets the solve's control block and indirect dispatch. Before the
+// density solve it also applies the non-pressure accelerations: v* = v + dt a.
+
+override SOLVER: u32 = 0u;
+
+@group(1) @binding(0) var<storage, read_write> args: array<u32>;
+
+// Only a particle at or above rest density starts from its old pressure
+// (for the divergence solve: one with enough neighbours). The solves only
+// ever add pressure, so without this a particle that has left the bulk
+// would keep pushing its neighbours away.
+fn warm_kappa(slot: u32) -> f32 {
+    let w = warm[order[slot]];
+    let rho = sorted_state[slot].x;
+    if SOLVER == 1u {
+        return select(0.0, params.warm_density * w.y, rho >= params.rest_density);
+    }
+    return select(0.0, params.warm_divergence * w.x, rho >= FULL_FRACTION * params.rest_density);
+}
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = particle_index(gid, nwg);
+    if i == 0u {
+        solver.ctl[SOLVER] = SolverCtl(0u, 0u, 0.0, 0u);
+        let groups = error_groups();
+        let x = min(groups, 65535u);
+        args[4u * SOLVER] = x;
+        args[4u * SOLVER + 1u] = (groups + x - 1u) / x;
+        args[4u * SOLVER + 2u] = 1u;
+    }
+    if i >= params.num_particles {
+        return;
+    }
+    let p = sorted_pos[i].xyz;
+    var v = sorted_vel[i].xyz;
+    if SOLVER == 1u {
+        v += params.dt * sorted_accel[i].xyz;
+    }
+    let k_i = warm_kappa(i);
+    var dv = vec3<f32>(0.0);
+    let count = neighbour_count(i);
+    for (var k = 0u; k < count; k++) {
+        let j = neighbour(i, k);
+        dv -= params.mass * (k_i + warm_kappa(j)) * grad_w(p - sorted_pos[j].xyz);
+    }
+    dv -= k_i * params.rest_density * wall_density_gradient(p);
+    sorted_vel[i] = vec4<f32>(v + params.dt * dv, 0.0);
+    sorted_solver[i][2u + SOLVER] = k_i;
+}

@@ -1,0 +1,351 @@
+//! DFSPH: every pass against its CPU twin, and the physics it promises
+//! (incompressibility, hydrostatics, convergence, momentum).
+
+mod common;
+
+use common::{Rng, gpu};
+use glam::Vec3;
+use onde_sph::cpu::CpuFluid;
+use onde_sph::setup::{dam_break, fill_box};
+use onde_sph::{Aabb, Fluid, FluidParams, Particle, ParticleState, Solver};
+
+fn new_fluid(params: FluidParams, particles: &[Particle]) -> Fluid {
+    let g = gpu();
+    Fluid::new(&g.device, &g.queue, params, particles).unwrap()
+}
+
+/// One frame of `dt`, submitted, its statistics fetched and waited for, so
+/// the next frame's time step is chosen from this one's speed.
+fn frame(fluid: &mut Fluid, dt: f32) -> onde_sph::StepReport {
+    let g = gpu();
+    let mut enc = g.device.create_command_encoder(&Default::default());
+    let report = fluid.step(&mut enc, dt);
+    g.queue.submit([enc.finish()]);
+    fluid.fetch_timings();
+    g.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .unwrap();
+    report
+}
+
+fn jitter(particles: &mut [Particle], rng: &mut Rng, pos: f32, vel: f32) {
+    for p in particles {
+        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
+        p.position += r * pos;
+        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
+        p.velocity += r * vel;
+    }
+}
+
+fn assert_sane(params: &FluidParams, ps: &[ParticleState]) {
+    for (i, p) in ps.iter().enumerate() {
+        assert!(
+            p.position.is_finite() && p.velocity.is_finite(),
+            "particle {i} is NaN: {p:?}"
+        );
+        assert!(
+            params.container.contains(p.position),
+            "particle {i} escaped: {p:?}"
+        );
+    }
+}
+
+/// Mean and max compression max(ρ − ρ0, 0) / ρ0.
+fn compression(ps: &[ParticleState], rho0: f32) -> (f64, f64) {
+    let e: Vec<f64> = ps
+        .iter()
+        .map(|p| ((p.density - rho0).max(0.0) / rho0) as f64)
+        .collect();
+    (
+        e.iter().sum::<f64>() / e.len() as f64,
+        e.iter().copied().fold(0.0, f64::max),
+    )
+}
+
+#[test]
+fn one_substep_matches_cpu_twin_pass_by_pass() {
+    let (params, mut particles) = dam_break(3000);
+    jitter(
+        &mut particles,
+        &mut Rng(5),
+        0.2 * params.particle_spacing,
+        0.5,
+    );
+    let mut gpu_fluid = new_fluid(params, &particles);
+    let mut cpu_fluid = CpuFluid::new(params, &particles).unwrap();
+    let dt = 2e-3;
+    assert_eq!(gpu_fluid.substeps_for(dt), cpu_fluid.substeps_for(dt));
+    frame(&mut gpu_fluid, dt);
+    cpu_fluid.step(dt);
+    let g = gpu_fluid.read_debug().unwrap();
+    let c = &cpu_fluid.stages;
+    assert_eq!(g.order, c.order, "sorted order");
+    // neighbour lists: exact, in sorted order
+    let n = particles.len();
+    assert_eq!(&g.neighbours[..n], &c.neighbours[..n], "neighbour counts");
+    assert_eq!(g.neighbours, c.neighbours, "neighbour lists");
+    // density and alpha
+    for (i, (gs, cs)) in g.sorted_state.iter().zip(&c.sorted_state).enumerate() {
+        assert!((gs[0] - cs[0]).abs() <= 1e-5 * cs[0], "density {i}");
+    }
+    let alpha_scale = c.sorted_solver.iter().map(|s| s[0]).fold(0.0, f32::max);
+    for (i, (gs, cs)) in g.sorted_solver.iter().zip(&c.sorted_solver).enumerate() {
+        assert!((gs[0] - cs[0]).abs() <= 1e-4 * alpha_scale, "alpha {i}");
+    }
+    // both solves stop after the same number of iterations
+    let head = g.solver_head;
+    for (k, solve) in c.solves.iter().enumerate() {
+        eprintln!(
+            "solve {k}: GPU {} iterations, error {:.2e}; CPU {} iterations, error {:.2e}",
+            head.ctl[k].iterations, head.ctl[k].error, solve.iterations, solve.error
+        );
+        assert_eq!(head.ctl[k].iterations, solve.iterations, "iterations {k}");
+        assert!(
+            (head.ctl[k].error - solve.error).abs() <= 1e-3 * solve.error.max(1e-6),
+            "error {k}"
+        );
+    }
+    // pressures and the non-pressure accelerations
+    let p_scale = c.sorted_state.iter().map(|s| s[1]).fold(0.0, f32::max);
+    for (i, (gs, cs)) in g.sorted_state.iter().zip(&c.sorted_state).enumerate() {
+        assert!((gs[1] - cs[1]).abs() <= 1e-3 * p_scale, "pressure {i}: {} vs {}", gs[1], cs[1]);
+    }
+    let a_scale = c.sorted_accel.iter().map(|a| a.length()).fold(0.0, f32::max);
+    for (i, (ga, ca)) in g.sorted_accel.iter().zip(&c.sorted_accel).enumerate() {
+        let ga = Vec3::new(ga[0], ga[1], ga[2]);
+        assert!((ga - *ca).length() <= 1e-4 * a_scale, "accel {i}");
+    }
+    let v_scale = c.sorted_vel.iter().map(|v| v.length()).fold(0.0, f32::max);
+    for (i, (gv, cv)) in g.sorted_vel.iter().zip(&c.sorted_vel).enumerate() {
+        let gv = Vec3::new(gv[0], gv[1], gv[2]);
+        assert!((gv - *cv).length() <= 1e-4 * v_scale, "solved velocity {i}: {gv} vs {cv}");
+    }
+    let gp = gpu_fluid.read_particles().unwrap();
+    for (i, (a, b)) in gp.iter().zip(cpu_fluid.particles()).enumerate() {
+        assert!((a.position - b.position).length() < 1e-6, "position {i}");
+        assert!((a.velocity - b.velocity).length() < 1e-4 * v_scale, "velocity {i}");
+    }
+}
+
+/// Frames of 1/60 s until `seconds` are simulated.
+fn run_for(fluid: &mut Fluid, seconds: f64) {
+    while fluid.time() < seconds {
+        frame(fluid, 1.0 / 60.0);
+    }
+}
+
+#[test]
+fn resting_tank_is_incompressible_and_hydrostatic() {
+    // A wide, shallow tank (0.36 × 0.24 × 0.36 m, 18 × 12 × 18 = 3 888
+    // particles), unlike the tall column of the WCSPH suite: its bulk is
+    // mostly far from the side walls, so the pressure there must follow the
+    // analytic solution of a fluid at rest, p = ρ0 g (H − y), with H the
+    // height of the same mass at rest density. DFSPH solves for ρ = ρ0, so
+    // its pressure is the incompressibility constraint's multiplier, and for
+    // a fluid at rest that is exactly the hydrostatic pressure.
+    let s = 0.02;
+    let size = Vec3::new(0.36, 0.24, 0.36);
+    let params = FluidParams {
+        particle_spacing: s,
+        container: Aabb::new(Vec3::ZERO, Vec3::new(size.x, 0.4, size.z)),
+        viscosity: 1.0,
+        ..FluidParams::default()
+    };
+    let particles = fill_box(Aabb::new(Vec3::ZERO, size + 1e-4 * s), s);
+    let mut fluid = new_fluid(params, &particles);
+    let d = *fluid.derived();
+    run_for(&mut fluid, 1.5);
+    let ps = fluid.read_particles().unwrap();
+    assert_sane(&params, &ps);
+    let (mean, max) = compression(&ps, 1000.0);
+    let vmax = ps.iter().map(|p| p.velocity.length()).fold(0.0, f32::max);
+    eprintln!("tank: compression mean {mean:.2e} max {max:.2e}, vmax {vmax:.4} m/s");
+    assert!(mean <= 5e-4, "mean compression {mean}");
+    // settled: a free fall over the tank's height gives 2.2 m/s
+    assert!(vmax < 0.1, "still moving at {vmax} m/s");
+    // pressure over depth in the bulk, a kernel support from every wall
+    // and from the surface, averaged over 20 frames
+    let height = ps.len() as f32 * d.mass / (1000.0 * size.x * size.z);
+    let reach = 2.0 * d.h;
+    let frames = 20;
+    let mut mean_p = vec![0.0f32; ps.len()];
+    for _ in 0..frames {
+        frame(&mut fluid, 1.0 / 60.0);
+        for (m, p) in mean_p.iter_mut().zip(fluid.read_particles().unwrap()) {
+            *m += p.pressure / frames as f32;
+        }
+    }
+    let bulk: Vec<(f32, f32)> = ps
+        .iter()
+        .zip(&mean_p)
+        .filter(|(p, _)| {
+            let q = p.position;
+            q.y > reach
+                && q.y < height - reach
+                && q.x.min(q.z) > reach
+                && q.x.max(q.z) < size.x - reach
+        })
+        .map(|(p, &mp)| (p.position.y, mp))
+        .collect();
+    let n = bulk.len() as f32;
+    let (my, mp) = bulk
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (y, p)| (a + y / n, b + p / n));
+    let slope = bulk.iter().map(|(y, p)| (y - my) * (p - mp)).sum::<f32>()
+        / bulk.iter().map(|(y, _)| (y - my) * (y - my)).sum::<f32>();
+    let expected = 1000.0 * 9.81;
+    eprintln!(
+        "tank: {} bulk particles, dp/dy = {:.1} Pa/m vs ρ0 g = {expected:.1} ({:+.2} %), p at the floor {:.1} vs ρ0 g H = {:.1}",
+        bulk.len(),
+        -slope,
+        100.0 * (-slope - expected) / expected,
+        mp - slope * my,
+        expected * height
+    );
+    assert!(
+        (-slope - expected).abs() <= 0.02 * expected,
+        "pressure gradient {} vs {expected}",
+        -slope
+    );
+}
+
+#[test]
+fn dam_break_stays_incompressible_for_2000_substeps() {
+    let (params, particles) = dam_break(2000);
+    let mut fluid = new_fluid(params, &particles);
+    let mut substeps = 0;
+    let mut worst = (0.0f64, 0.0f64);
+    // the density read back is the one the last sub-step started from, so
+    // after the first frame it is still the input lattice's, whose first
+    // layer against each wall reads 4-7 % over (see docs/physics.md); the
+    // checks start from the second frame, the first state the solver made
+    substeps += frame(&mut fluid, 1.0 / 60.0).substeps;
+    while substeps < 2000 {
+        substeps += frame(&mut fluid, 1.0 / 60.0).substeps;
+        let ps = fluid.read_particles().unwrap();
+        assert_sane(&params, &ps);
+        let (mean, max) = compression(&ps, params.rest_density);
+        worst = (worst.0.max(mean), worst.1.max(max));
+        assert!(mean <= 1e-3, "sub-step {substeps}: mean compression {mean}");
+        assert!(max <= 0.03, "sub-step {substeps}: max compression {max}");
+    }
+    eprintln!(
+        "dam break: {substeps} sub-steps, {:.2} s, worst mean compression {:.2e}, max {:.2e}",
+        fluid.time(),
+        worst.0,
+        worst.1
+    );
+    // the fluid has flowed: the front left the column
+    let ps = fluid.read_particles().unwrap();
+    let front = ps.iter().map(|p| p.position.x).fold(0.0, f32::max);
+    assert!(front > 1.5, "front at {front} m");
+}
+
+#[test]
+fn looser_tolerance_takes_fewer_iterations_and_errors_meet_tolerance() {
+    let mut counts = Vec::new();
+    for tol in [2e-4, 5e-3] {
+        let (mut params, particles) = dam_break(2000);
+        params.density_tolerance = tol;
+        params.divergence_tolerance = 2.0 * tol;
+        let mut fluid = new_fluid(params, &particles);
+        let mut total = 0;
+        for _ in 0..30 {
+            frame(&mut fluid, 1.0 / 60.0);
+            let stats = fluid.solver_stats().expect("solver statistics");
+            let recorded = fluid.recorded_iterations().unwrap();
+            let tols = [params.divergence_tolerance, params.density_tolerance];
+            for k in 0..2 {
+                if stats.max_iterations[k] < recorded[k] {
+                    assert!(
+                        stats.max_error[k] <= tols[k],
+                        "solve {k} stopped at {} > tolerance {} after {} of {} iterations",
+                        stats.max_error[k],
+                        tols[k],
+                        stats.max_iterations[k],
+                        recorded[k]
+                    );
+                }
+            }
+            total += stats.iterations[1];
+        }
+        eprintln!("tolerance {tol}: {total} density iterations in 30 frames");
+        counts.push(total);
+    }
+    assert!(counts[1] < counts[0], "iterations {counts:?}");
+}
+
+#[test]
+fn momentum_is_conserved_without_gravity_and_walls() {
+    // a blob with random velocities in the middle of a big box: pressure and
+    // viscosity are pairwise antisymmetric, so Σ m v stays put
+    let s = 0.02;
+    let params = FluidParams {
+        particle_spacing: s,
+        gravity: Vec3::ZERO,
+        container: Aabb::new(Vec3::splat(-1.0), Vec3::splat(1.0)),
+        ..FluidParams::default()
+    };
+    let mut particles = fill_box(Aabb::new(Vec3::splat(-0.1), Vec3::splat(0.1)), s);
+    // compressed by 5 % so the solves have work to do
+    for p in &mut particles {
+        p.position *= 0.95;
+    }
+    jitter(&mut particles, &mut Rng(3), 0.1 * s, 0.3);
+    let mut fluid = new_fluid(params, &particles);
+    let m = fluid.derived().mass as f64;
+    let momentum = |ps: &[ParticleState]| {
+        ps.iter()
+            .map(|p| p.velocity.as_dvec3() * m)
+            .sum::<glam::DVec3>()
+    };
+    let scale: f64 = particles
+        .iter()
+        .map(|p| p.velocity.length() as f64 * m)
+        .sum();
+    let before = momentum(&fluid.read_particles().unwrap());
+    for _ in 0..10 {
+        frame(&mut fluid, 1.0 / 60.0);
+    }
+    let ps = fluid.read_particles().unwrap();
+    let extent = ps.iter().map(|p| p.position.abs().max_element()).fold(0.0, f32::max);
+    assert!(extent < 0.9, "the blob reached a wall ({extent} m)");
+    let stats = fluid.solver_stats().unwrap();
+    assert!(stats.iterations[1] > 0, "the density solve did nothing");
+    let drift = (momentum(&ps) - before).length();
+    eprintln!("momentum drift {drift:.3e} of Σ m|v| = {scale:.3e}");
+    assert!(drift <= 1e-4 * scale, "momentum drifted by {drift} (scale {scale})");
+}
+
+#[test]
+fn smoke_dam_break() {
+    let n: usize = std::env::var("DEV_N").ok().and_then(|v| v.parse().ok()).unwrap_or(3000);
+    let frames: usize = std::env::var("DEV_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(60);
+    let iters: u32 = std::env::var("DEV_ITERS").ok().and_then(|v| v.parse().ok()).unwrap_or(100);
+    let (mut params, particles) = match std::env::var("DEV_SALVA").ok().and_then(|v| v.parse().ok()) {
+        Some(c) => onde_sph::setup::salva_dam_break(c),
+        None => dam_break(n),
+    };
+    if std::env::var("DEV_WCSPH").is_ok() { params.solver = Solver::Wcsph; }
+    eprintln!("{} particles", particles.len());
+    params.max_iterations = iters;
+    let mut fluid = new_fluid(params, &particles);
+    let t = std::time::Instant::now();
+    for f in 0..frames {
+        let r = frame(&mut fluid, 1.0 / 60.0);
+        if f % 10 == 0 {
+            let ps = fluid.read_particles().unwrap();
+            let (mean, max) = compression(&ps, 1000.0);
+            eprintln!("frame {f}: {r:?} stats {:?} compression mean {mean:.5} max {max:.4}", fluid.solver_stats());
+            assert_sane(&params, &ps);
+            let mut idx: Vec<usize> = (0..ps.len()).collect();
+            idx.sort_by(|&a, &b| ps[b].velocity.length().total_cmp(&ps[a].velocity.length()));
+            for &i in &idx[..4] { eprintln!("  fast {i}: p {} v {} rho {} pr {}", ps[i].position, ps[i].velocity, ps[i].density, ps[i].pressure); }
+            let n90 = ps.iter().filter(|p| p.velocity.length() > 5.0).count();
+            eprintln!("  {n90} faster than 5 m/s");
+            eprintln!("stages {:?}", fluid.stages().iter().zip(fluid.stage_timings().unwrap_or_default()).collect::<Vec<_>>());
+        }
+    }
+    eprintln!("wall {:?}", t.elapsed());
+    let _ = (fill_box, Aabb::new, Solver::Wcsph);
+}
