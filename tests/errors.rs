@@ -233,7 +233,7 @@ fn too_many_particles_for_the_device() {
         })
     );
     // DFSPH's neighbour lists take 4 (1 + 64) bytes a particle
-    let (params, particles) = dam_break(300);
+    let (params, particles) = dam_break(600);
     assert!(particles.len() > 4096 * 16 / 260);
     let err = Fluid::new(&device, &queue, params, &particles).err();
     assert_eq!(

@@ -4,9 +4,9 @@
 mod common;
 
 use common::gpu;
+use onde_sph::Fluid;
 use onde_sph::export::{Summary, read_ply, write_ply, write_ply_file};
 use onde_sph::setup::dam_break;
-use onde_sph::Fluid;
 
 #[test]
 fn exported_ply_reads_back_to_the_particles() {
@@ -33,8 +33,8 @@ fn exported_ply_reads_back_to_the_particles() {
         + 11;
     assert_eq!(
         bytes.len() - header_end,
-        ps.len() * 7 * 4,
-        "7 floats per vertex"
+        ps.len() * 8 * 4,
+        "8 floats per vertex"
     );
     let (back, time) = read_ply(std::io::BufReader::new(&bytes[..])).unwrap();
     assert!((time - fluid.time()).abs() < 1e-9);

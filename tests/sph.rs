@@ -22,7 +22,7 @@ fn jitter(particles: &mut [Particle], rng: &mut Rng, pos: f32, vel: f32) {
 fn wcsph_defaults() -> FluidParams {
     FluidParams {
         solver: Solver::Wcsph,
-        ..wcsph_defaults()
+        ..FluidParams::default()
     }
 }
 

@@ -115,6 +115,8 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
         body = speed_tint(s.y);
     } else if fv.mode == 1u {
         body = density_tint(s.y);
+    } else if fv.mode == 3u {
+        body = density_tint(0.06 * clamp(s.y, 0.0, 1.0) - 0.03);
     } else {
         body = vec3<f32>(0.01, 0.14, 0.32);
     }

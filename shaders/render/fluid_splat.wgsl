@@ -9,7 +9,7 @@ struct FluidView {
     inv_proj: mat4x4<f32>,
     viewport: vec4<f32>,    // width, height, 1/width, 1/height (px)
     radius: f32,            // particle radius (m)
-    mode: u32,              // 0 = speed, 1 = density, 2 = water
+    mode: u32,              // 0 = speed, 1 = density, 2 = water, 3 = pressure
     rest_density: f32,
     blur_scale: f32,        // blur radius in particle radii
     blur_dir: vec2<f32>,    // (1, 0) or (0, 1) in the blur passes
@@ -57,6 +57,8 @@ fn splat(vi: u32, position: vec4<f32>, velocity: vec4<f32>, radius: f32) -> Spla
     out.center_view = center;
     if fv.mode == 1u {
         out.shade = (position.w - fv.rest_density) / fv.rest_density;
+    } else if fv.mode == 3u {
+        out.shade = velocity.w / 1e4; // 10 kPa = 1 m of water, full scale
     } else {
         out.shade = length(velocity.xyz);
     }

@@ -17,7 +17,7 @@ struct Camera {
 
 struct FluidStyle {
     radius: f32,            // drawn radius (m)
-    mode: u32,              // 0 = speed, 1 = density, 2 = water
+    mode: u32,              // 0 = speed, 1 = density, 2 = water, 3 = pressure
     speed_scale: f32,       // m/s that maps to the top of the speed ramp
     rest_density: f32,
 }
@@ -76,6 +76,9 @@ fn vs_main(
         out.color = ramp(speed / style.speed_scale);
     } else if style.mode == 1u {
         out.color = density_ramp((position.w - style.rest_density) / style.rest_density);
+    } else if style.mode == 3u {
+        // 10 kPa, the pressure 1 m under water, full scale
+        out.color = density_ramp(0.03 * (2.0 * clamp(velocity.w / 1e4, 0.0, 1.0) - 1.0));
     } else {
         out.color = ramp(0.35 + 0.15 * clamp(speed / style.speed_scale, 0.0, 1.0));
     }

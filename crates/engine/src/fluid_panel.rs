@@ -2,12 +2,16 @@
 //! pause / step / reset, colour mode, pointer, level selector. Every slider
 //! is bounded to values that keep the simulation stable.
 
-
 use crate::fluid_hook::{
     GRAVITY_RANGE, POINTER_RADIUS_RANGE, POINTER_STRENGTH_RANGE, SPACING_RANGE, STIFFNESS_RANGE,
     SUBSTEP_RANGE, SphHook, VISCOSITY_RANGE,
 };
 use crate::fluid_render::ColorMode;
+use onde_sph::Solver;
+
+/// Tolerances the panel offers (fractions of ρ0): 0.01 % to 2 %.
+const TOLERANCE_RANGE: std::ops::RangeInclusive<f32> = 1e-4..=2e-2;
+const ITERATION_RANGE: std::ops::RangeInclusive<u32> = 1..=200;
 
 pub fn panel(ctx: &egui::Context, hook: &mut SphHook) {
     egui::Window::new("Fluid")
@@ -71,6 +75,19 @@ fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
         derived.max_dt * 1e3,
         fluid.time()
     ));
+    if let (Some(v), Some(rec)) = (t.solver, fluid.recorded_iterations()) {
+        let it = v.mean_iterations();
+        ui.label(format!(
+            "DFSPH iterations/sub-step: divergence {:.1}, density {:.1} (recorded {} / {}); errors {:.3} % / {:.3} %; v max {:.2} m/s",
+            it[0],
+            it[1],
+            rec[0],
+            rec[1],
+            100.0 * v.max_error[0],
+            100.0 * v.max_error[1],
+            v.max_speed
+        ));
+    }
     if let Some(stages) = t.stages {
         egui::CollapsingHeader::new("GPU time per stage (one sub-step)")
             .default_open(false)
@@ -121,13 +138,54 @@ fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
     });
     ui.separator();
     let mut changed = false;
-    changed |= ui
-        .add(
-            egui::Slider::new(&mut params.stiffness, STIFFNESS_RANGE)
-                .logarithmic(true)
-                .text("k (m²/s²)"),
-        )
-        .changed();
+    ui.horizontal(|ui| {
+        ui.label("solver (rebuilds)");
+        for (solver, label) in [(Solver::Dfsph, "DFSPH"), (Solver::Wcsph, "WCSPH")] {
+            changed |= ui.radio_value(&mut params.solver, solver, label).changed();
+        }
+    });
+    match params.solver {
+        Solver::Wcsph => {
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut params.stiffness, STIFFNESS_RANGE)
+                        .logarithmic(true)
+                        .text("k (m²/s²)"),
+                )
+                .changed();
+        }
+        Solver::Dfsph => {
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut params.density_tolerance, TOLERANCE_RANGE)
+                        .logarithmic(true)
+                        .text("density tolerance"),
+                )
+                .changed();
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut params.divergence_tolerance, TOLERANCE_RANGE)
+                        .logarithmic(true)
+                        .text("divergence tolerance"),
+                )
+                .changed();
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut params.max_iterations, ITERATION_RANGE)
+                        .text("max iterations"),
+                )
+                .changed();
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut params.min_iterations, 1..=params.max_iterations)
+                        .text("min iterations"),
+                )
+                .changed();
+            changed |= ui
+                .add(egui::Slider::new(&mut params.cfl, 0.1..=0.8).text("CFL λ"))
+                .changed();
+        }
+    }
     changed |= ui
         .add(egui::Slider::new(&mut params.viscosity, VISCOSITY_RANGE).text("η (Pa·s)"))
         .changed();

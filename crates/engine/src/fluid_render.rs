@@ -14,15 +14,23 @@ pub enum ColorMode {
     Density,
     /// Plain water.
     Water,
+    /// The solver's pressure: blue at 0, red at 10 kPa (1 m of water).
+    Pressure,
 }
 
 impl ColorMode {
-    pub const ALL: [ColorMode; 3] = [ColorMode::Speed, ColorMode::Density, ColorMode::Water];
+    pub const ALL: [ColorMode; 4] = [
+        ColorMode::Speed,
+        ColorMode::Density,
+        ColorMode::Water,
+        ColorMode::Pressure,
+    ];
     pub fn label(self) -> &'static str {
         match self {
             ColorMode::Speed => "speed",
             ColorMode::Density => "density",
             ColorMode::Water => "water",
+            ColorMode::Pressure => "pressure",
         }
     }
 }

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use onde_sph::export::{Summary, write_ply_file};
 use onde_sph::setup::{remove_inside, spacing_for_count};
-use onde_sph::{Fluid, FluidError, FluidParams, Particle};
+use onde_sph::{Fluid, FluidError, FluidParams, Particle, SolverStats};
 
 use crate::level::Level;
 use crate::scene::Scene;
@@ -64,6 +64,10 @@ pub struct FrameStats {
     pub time: f64,
     pub summary: Summary,
     pub ms_per_step: f64,
+    pub substeps: u32,
+    /// DFSPH: what the solves of this frame did (a read-back of the frame
+    /// itself: headless runs wait for each frame anyway).
+    pub solver: Option<SolverStats>,
 }
 
 impl FrameStats {
@@ -71,7 +75,7 @@ impl FrameStats {
     pub fn json(&self) -> String {
         let s = &self.summary;
         format!(
-            "{{\"frame\":{},\"time\":{:.6},\"particles\":{},\"mean_density_error\":{:.6e},\"max_density_error\":{:.6e},\"max_speed\":{:.6},\"kinetic_energy\":{:.6e},\"ms_per_step\":{:.3}}}",
+            "{{\"frame\":{},\"time\":{:.6},\"particles\":{},\"mean_density_error\":{:.6e},\"max_density_error\":{:.6e},\"max_speed\":{:.6},\"kinetic_energy\":{:.6e},\"mean_pressure\":{:.3},\"max_pressure\":{:.3},\"substeps\":{},{}\"ms_per_step\":{:.3}}}",
             self.frame,
             self.time,
             s.count,
@@ -79,6 +83,16 @@ impl FrameStats {
             s.max_density_error,
             s.max_speed,
             s.kinetic_energy,
+            s.mean_pressure,
+            s.max_pressure,
+            self.substeps,
+            self.solver.map_or(String::new(), |v| {
+                let it = v.mean_iterations();
+                format!(
+                    "\"divergence_iterations\":{:.2},\"density_iterations\":{:.2},\"divergence_error\":{:.3e},\"density_solve_error\":{:.3e},",
+                    it[0], it[1], v.max_error[0], v.max_error[1]
+                )
+            }),
             self.ms_per_step
         )
     }
@@ -107,18 +121,36 @@ pub struct RunSummary {
     pub mean_density_error: f64,
     pub max_density_error: f64,
     pub exported: u32,
+    pub substeps: u64,
+    /// DFSPH: iterations summed over the run, [divergence, density].
+    pub iterations: [u64; 2],
 }
 
 impl std::fmt::Display for RunSummary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{} frames, {} particles, {:.3} s simulated in {:.2} s wall, {:.2} ms/frame, density error mean {:.3} % max {:.3} %, {} PLY files",
+            "{} frames, {} particles, {:.3} s simulated in {:.2} s wall ({:.1} s wall per simulated s), {:.2} ms/frame, {:.1} sub-steps/frame",
             self.frames,
             self.particles,
             self.simulated,
             self.wall,
+            self.wall / self.simulated.max(1e-9),
             self.mean_ms_per_frame,
+            self.substeps as f64 / self.frames.max(1) as f64,
+        )?;
+        if self.iterations != [0, 0] {
+            let per = |i: u64| i as f64 / self.substeps.max(1) as f64;
+            write!(
+                f,
+                ", iterations/sub-step divergence {:.2} density {:.2}",
+                per(self.iterations[0]),
+                per(self.iterations[1])
+            )?;
+        }
+        write!(
+            f,
+            ", density error mean {:.3} % max {:.3} %, {} PLY files",
             100.0 * self.mean_density_error,
             100.0 * self.max_density_error,
             self.exported
@@ -203,9 +235,17 @@ pub fn run_headless(
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("headless frame"),
             });
-            fluid.step(&mut encoder, opts.frame_dt);
+            let report = fluid.step(&mut encoder, opts.frame_dt);
             queue.submit([encoder.finish()]);
+            fluid.fetch_timings();
+            // the read-back waits for the frame, so its statistics are in
             let particles = fluid.read_particles()?;
+            let solver = fluid.solver_stats();
+            summary.substeps += report.substeps as u64;
+            if let Some(v) = solver {
+                summary.iterations[0] += v.iterations[0] as u64;
+                summary.iterations[1] += v.iterations[1] as u64;
+            }
             let ms = t.elapsed().as_secs_f64() * 1e3;
             let s = Summary::of(&particles, mass, params.rest_density);
             if !(s.kinetic_energy.is_finite() && s.mean_density_error.is_finite()) {
@@ -216,6 +256,8 @@ pub fn run_headless(
                 time: fluid.time(),
                 summary: s,
                 ms_per_step: ms,
+                substeps: report.substeps,
+                solver,
             };
             if let (Some(w), Some(path)) = (stats.as_mut(), &opts.stats) {
                 writeln!(w, "{}", line.json()).map_err(|source| HeadlessError::Stats {

@@ -5,11 +5,11 @@
 use glam::{IVec3, Vec3, Vec4};
 use rayon::prelude::*;
 
+use crate::cpu_dfsph::{self, Lists, SolveReport};
 use crate::fluid::{validate_colliders, validate_forces, validate_particles, validate_pointer};
+use crate::gpu_types::MAX_NEIGHBOURS;
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::kernel;
-use crate::cpu_dfsph::{self, Lists, SolveReport};
-use crate::gpu_types::MAX_NEIGHBOURS;
 use crate::params::substeps;
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, Particle, ParticleState, Pointer, Solver,

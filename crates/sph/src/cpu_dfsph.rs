@@ -229,7 +229,10 @@ pub fn error(
                 (alpha[i] * r / sp.dt, r * sp.dt / sp.rest_density)
             } else {
                 let excess = (state[i][0] + sp.dt * r - sp.rest_density).max(0.0);
-                (alpha[i] * excess / (sp.dt * sp.dt), excess / sp.rest_density)
+                (
+                    alpha[i] * excess / (sp.dt * sp.dt),
+                    excess / sp.rest_density,
+                )
             }
         })
         .unzip();

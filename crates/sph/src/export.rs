@@ -1,6 +1,6 @@
 //! Particle export as binary little-endian PLY (ParaView, Blender and
 //! splashsurf read it): one vertex per particle, float properties
-//! `x y z vx vy vz density`, the simulated time in a header comment.
+//! `x y z vx vy vz density pressure`, the simulated time in a header comment.
 //! Files are written to a temporary name and renamed, so a failed write
 //! never leaves half a file.
 
@@ -11,7 +11,8 @@ use glam::Vec3;
 
 use crate::ParticleState;
 
-const PROPERTIES: [&str; 7] = ["x", "y", "z", "vx", "vy", "vz", "density"];
+const PROPERTIES: [&str; 8] = ["x", "y", "z", "vx", "vy", "vz", "density", "pressure"];
+const STRIDE: usize = 4 * PROPERTIES.len();
 
 /// Writes the PLY to any writer.
 pub fn write_ply(mut out: impl Write, particles: &[ParticleState], time: f64) -> io::Result<()> {
@@ -24,7 +25,7 @@ pub fn write_ply(mut out: impl Write, particles: &[ParticleState], time: f64) ->
     }
     header.push_str("end_header\n");
     out.write_all(header.as_bytes())?;
-    let mut body = Vec::with_capacity(particles.len() * 28);
+    let mut body = Vec::with_capacity(particles.len() * STRIDE);
     for p in particles {
         let values = [
             p.position.x,
@@ -34,6 +35,7 @@ pub fn write_ply(mut out: impl Write, particles: &[ParticleState], time: f64) ->
             p.velocity.y,
             p.velocity.z,
             p.density,
+            p.pressure,
         ];
         for v in values {
             body.extend_from_slice(&v.to_le_bytes());
@@ -55,8 +57,9 @@ pub fn write_ply_file(path: &Path, particles: &[ParticleState], time: f64) -> io
     result
 }
 
-/// Reads back a file written by [`write_ply`]: the particles (pressure is
-/// not stored and reads as 0) and the time from the comment.
+/// Reads back a file written by [`write_ply`]: the particles and the time
+/// from the comment. Files from before pressure was stored (7 properties)
+/// read with pressure 0.
 pub fn read_ply(mut input: impl BufRead) -> io::Result<(Vec<ParticleState>, f64)> {
     let bad = |m: &str| io::Error::new(io::ErrorKind::InvalidData, m.to_string());
     let mut count = None;
@@ -81,21 +84,23 @@ pub fn read_ply(mut input: impl BufRead) -> io::Result<(Vec<ParticleState>, f64)
             _ => {}
         }
     }
-    if properties != PROPERTIES {
-        return Err(bad("unexpected vertex properties"));
-    }
+    let stride = match properties.len() {
+        8 if properties == PROPERTIES => STRIDE,
+        7 if properties == PROPERTIES[..7] => 28,
+        _ => return Err(bad("unexpected vertex properties")),
+    };
     let count = count.ok_or_else(|| bad("no vertex element"))?;
-    let mut body = vec![0u8; count * 28];
+    let mut body = vec![0u8; count * stride];
     input.read_exact(&mut body)?;
     let particles = body
-        .chunks_exact(28)
+        .chunks_exact(stride)
         .map(|c| {
             let f = |i: usize| f32::from_le_bytes(c[4 * i..4 * i + 4].try_into().unwrap());
             ParticleState {
                 position: Vec3::new(f(0), f(1), f(2)),
                 velocity: Vec3::new(f(3), f(4), f(5)),
                 density: f(6),
-                pressure: 0.0,
+                pressure: if stride == STRIDE { f(7) } else { 0.0 },
             }
         })
         .collect();
@@ -115,6 +120,9 @@ pub struct Summary {
     pub max_speed: f64,
     /// J.
     pub kinetic_energy: f64,
+    /// Pa: the solver's pressure (DFSPH: κρ² of both solves; WCSPH: k(ρ − ρ0)).
+    pub mean_pressure: f64,
+    pub max_pressure: f64,
 }
 
 impl Summary {
@@ -130,8 +138,11 @@ impl Summary {
             let v2 = p.velocity.length_squared() as f64;
             s.max_speed = s.max_speed.max(v2.sqrt());
             s.kinetic_energy += 0.5 * mass as f64 * v2;
+            s.mean_pressure += p.pressure as f64;
+            s.max_pressure = s.max_pressure.max(p.pressure as f64);
         }
         s.mean_density_error /= particles.len().max(1) as f64;
+        s.mean_pressure /= particles.len().max(1) as f64;
         s
     }
 }

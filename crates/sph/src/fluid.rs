@@ -634,9 +634,8 @@ impl Fluid {
                 d.v_max = stats.max_speed;
             }
             let (min, max) = (self.params.min_iterations, self.params.max_iterations);
-            d.recorded = [0, 1].map(|k| {
-                iterations_to_record(stats.map(|s| s.max_iterations[k]), min, max)
-            });
+            d.recorded =
+                [0, 1].map(|k| iterations_to_record(stats.map(|s| s.max_iterations[k]), min, max));
         }
         let (count, sub_dt) = self.substeps_for(dt);
         if count == 0 {

@@ -7,8 +7,8 @@
 
 pub mod cpu;
 pub mod cpu_dfsph;
-mod dfsph;
 pub mod device;
+mod dfsph;
 mod error;
 pub mod export;
 mod fluid;
@@ -22,13 +22,13 @@ pub mod solver_stats;
 pub mod sort;
 pub mod timing;
 
-pub use error::FluidError;
 pub use dfsph::DFSPH_STAGES;
+pub use error::FluidError;
 pub use fluid::{
     DebugState, Fluid, STAGES, StepReport, max_particles, max_particles_for, read_buffer,
 };
-pub use solver_stats::SolverStats;
 pub use params::{
     Aabb, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS, Solver, substeps,
 };
 pub use particle::{Collider, ColliderShape, MAX_COLLIDERS, Particle, ParticleState, Pointer};
+pub use solver_stats::SolverStats;

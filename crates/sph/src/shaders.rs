@@ -69,10 +69,16 @@ pub const DF_DIVERGENCE_ERROR: Kernel = kernel!(
     "dfsph/divergence_error.wgsl",
     DFSPH_COMMON
 );
-pub const DF_DENSITY_ERROR: Kernel =
-    kernel!("dfsph::density_error", "dfsph/density_error.wgsl", DFSPH_COMMON);
-pub const DF_SOLVER_CHECK: Kernel =
-    kernel!("dfsph::solver_check", "dfsph/solver_check.wgsl", DFSPH_COMMON);
+pub const DF_DENSITY_ERROR: Kernel = kernel!(
+    "dfsph::density_error",
+    "dfsph/density_error.wgsl",
+    DFSPH_COMMON
+);
+pub const DF_SOLVER_CHECK: Kernel = kernel!(
+    "dfsph::solver_check",
+    "dfsph/solver_check.wgsl",
+    DFSPH_COMMON
+);
 pub const DF_PRESSURE_SOLVE: Kernel = kernel!(
     "dfsph::pressure_solve",
     "dfsph/pressure_solve.wgsl",

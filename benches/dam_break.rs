@@ -1,0 +1,129 @@
+//! salva3d's dam break (tank 1.6 × 0.8 × 0.6 m, column 0.4 × 0.8 m over the
+//! full depth) at 8 232 and 31 944 particles, DFSPH and WCSPH, GPU path and
+//! CPU twin: wall seconds per simulated second, sub-steps per frame,
+//! iterations per sub-step, mean and max compression. A plain harness, not
+//! criterion: one run is seconds long and its figures are what we record.
+//!
+//! `cargo bench --bench dam_break`; `ONDE_BENCH_SECONDS` (default 0.25) sets
+//! the simulated time, `ONDE_BENCH_CELLS` (default "14,22") the sizes,
+//! `ONDE_BENCH_CPU=0` skips the CPU twin.
+
+use std::time::Instant;
+
+use onde_sph::cpu::CpuFluid;
+use onde_sph::setup::salva_dam_break;
+use onde_sph::{Fluid, FluidParams, ParticleState, Solver};
+
+fn compression(ps: &[ParticleState], rho0: f32) -> (f64, f64) {
+    let e = ps
+        .iter()
+        .map(|p| ((p.density - rho0).max(0.0) / rho0) as f64);
+    let (sum, max) = e.fold((0.0, 0.0f64), |(s, m), x| (s + x, m.max(x)));
+    (sum / ps.len() as f64, max)
+}
+
+#[derive(Default)]
+struct Row {
+    wall: f64,
+    simulated: f64,
+    frames: u32,
+    substeps: u64,
+    iterations: [u64; 2],
+    mean: f64,
+    max: f64,
+}
+
+impl Row {
+    fn sample(&mut self, ps: &[ParticleState]) {
+        let (mean, max) = compression(ps, 1000.0);
+        self.mean = self.mean.max(mean);
+        self.max = self.max.max(max);
+    }
+    fn print(&self, n: usize, solver: &str, path: &str) {
+        let per = |i: u64| i as f64 / self.substeps.max(1) as f64;
+        println!(
+            "| {n} | {solver} | {path} | {:.1} | {:.1} | {:.2} / {:.2} | {:.3} % | {:.2} % |",
+            self.wall / self.simulated,
+            self.substeps as f64 / self.frames as f64,
+            per(self.iterations[0]),
+            per(self.iterations[1]),
+            100.0 * self.mean,
+            100.0 * self.max
+        );
+    }
+}
+
+fn gpu_run(params: FluidParams, particles: &[onde_sph::Particle], seconds: f64) -> Row {
+    let gpu = onde_sph::device::headless().expect("an adapter");
+    let mut fluid = Fluid::new(&gpu.device, &gpu.queue, params, particles).unwrap();
+    let mut row = Row::default();
+    let start = Instant::now();
+    while fluid.time() < seconds {
+        let mut enc = gpu.device.create_command_encoder(&Default::default());
+        row.substeps += fluid.step(&mut enc, 1.0 / 60.0).substeps as u64;
+        gpu.queue.submit([enc.finish()]);
+        fluid.fetch_timings();
+        // waits for the frame (and maps its statistics)
+        let ps = fluid.read_particles().unwrap();
+        row.frames += 1;
+        if row.frames > 1 {
+            // the first frame's densities are the input lattice's
+            row.sample(&ps);
+        }
+        if let Some(s) = fluid.solver_stats() {
+            row.iterations[0] += s.iterations[0] as u64;
+            row.iterations[1] += s.iterations[1] as u64;
+        }
+    }
+    row.wall = start.elapsed().as_secs_f64();
+    row.simulated = fluid.time();
+    row
+}
+
+fn cpu_run(params: FluidParams, particles: &[onde_sph::Particle], seconds: f64) -> Row {
+    let mut fluid = CpuFluid::new(params, particles).unwrap();
+    let mut row = Row::default();
+    let start = Instant::now();
+    while fluid.time() < seconds {
+        row.substeps += fluid.step(1.0 / 60.0) as u64;
+        row.frames += 1;
+        if row.frames > 1 {
+            row.sample(&fluid.particles());
+        }
+        let s = fluid.solver_stats();
+        row.iterations[0] += s.iterations[0] as u64;
+        row.iterations[1] += s.iterations[1] as u64;
+    }
+    row.wall = start.elapsed().as_secs_f64();
+    row.simulated = fluid.time();
+    row
+}
+
+fn main() {
+    let seconds: f64 = std::env::var("ONDE_BENCH_SECONDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0.25);
+    let cells: Vec<u32> = std::env::var("ONDE_BENCH_CELLS")
+        .unwrap_or_else(|_| "14,22".into())
+        .split(',')
+        .filter_map(|c| c.trim().parse().ok())
+        .collect();
+    let cpu = std::env::var("ONDE_BENCH_CPU").map_or(true, |v| v != "0");
+    println!("salva3d dam break, {seconds} s simulated, frames of 1/60 s");
+    println!(
+        "| particles | solver | path | wall s / simulated s | sub-steps / frame | iterations / sub-step (div / density) | mean compression (worst frame) | max compression |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for c in cells {
+        for solver in [Solver::Dfsph, Solver::Wcsph] {
+            let (mut params, particles) = salva_dam_break(c);
+            params.solver = solver;
+            let name = format!("{solver:?}");
+            gpu_run(params, &particles, seconds).print(particles.len(), &name, "GPU");
+            if cpu {
+                cpu_run(params, &particles, seconds).print(particles.len(), &name, "CPU twin");
+            }
+        }
+    }
+}
