@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Rng, gpu};
+use common::{Rng, gpu, serial};
 use glam::Vec3;
 use onde_sph::cpu::CpuFluid;
 use onde_sph::setup::{dam_break, fill_box};
@@ -62,6 +62,7 @@ fn compression(ps: &[ParticleState], rho0: f32) -> (f64, f64) {
 
 #[test]
 fn one_substep_matches_cpu_twin_pass_by_pass() {
+    let _serial = serial();
     let (params, mut particles) = dam_break(3000);
     jitter(
         &mut particles,
@@ -149,6 +150,7 @@ fn run_for(fluid: &mut Fluid, seconds: f64) {
 
 #[test]
 fn resting_tank_is_incompressible_and_hydrostatic() {
+    let _serial = serial();
     // A wide, shallow tank (0.36 × 0.24 × 0.36 m, 18 × 12 × 18 = 3 888
     // particles), unlike the tall column of the WCSPH suite: its bulk is
     // mostly far from the side walls, so the pressure there must follow the
@@ -228,6 +230,7 @@ fn resting_tank_is_incompressible_and_hydrostatic() {
 
 #[test]
 fn dam_break_stays_incompressible_for_2000_substeps() {
+    let _serial = serial();
     let (params, particles) = dam_break(2000);
     let mut fluid = new_fluid(params, &particles);
     let mut substeps = 0;
@@ -260,6 +263,7 @@ fn dam_break_stays_incompressible_for_2000_substeps() {
 
 #[test]
 fn looser_tolerance_takes_fewer_iterations_and_errors_meet_tolerance() {
+    let _serial = serial();
     let mut counts = Vec::new();
     for tol in [2e-4, 5e-3] {
         let (mut params, particles) = dam_break(2000);
@@ -294,6 +298,7 @@ fn looser_tolerance_takes_fewer_iterations_and_errors_meet_tolerance() {
 
 #[test]
 fn momentum_is_conserved_without_gravity_and_walls() {
+    let _serial = serial();
     // a blob with random velocities in the middle of a big box: pressure and
     // viscosity are pairwise antisymmetric, so Σ m v stays put
     let s = 0.02;

@@ -15,6 +15,14 @@ pub fn gpu() -> &'static Gpu {
     })
 }
 
+/// Held for a whole test by the suites whose GPU work is long: on OpenGL a
+/// submission holds the adapter's context while it runs, and another test
+/// thread waiting on it more than wgpu's 6 s panics.
+pub fn serial() -> std::sync::MutexGuard<'static, ()> {
+    static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    LOCK.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// Small deterministic generator (xorshift), so failures reproduce.
 pub struct Rng(pub u64);
 

@@ -129,16 +129,20 @@ struct Dfsph {
 }
 
 /// Iterations to record for a solve that recently needed `needed` at most
-/// (`None`: no read-back yet): twice that, at least 4 more, within
+/// (`None`: no read-back yet, then 16): twice that, at least 4 more, within
 /// `min + 1 ..= max`. A solve that used them all doubles the next frame's.
+/// (16 at first, not `max`: on OpenGL a submission holds the context while
+/// it runs, and 600 dispatches of a first frame held it past wgpu's 6 s.)
 /// On lavapipe an empty indirect dispatch still costs ~0.14 ms, so
 /// recording `max_iterations` every sub-step would cost more than the solve.
 pub(crate) fn iterations_to_record(needed: Option<u32>, min: u32, max: u32) -> u32 {
     match needed {
         Some(n) => (2 * n).max(n + 4).clamp((min + 1).min(max), max),
-        None => max,
+        None => FIRST_RECORDED.clamp((min + 1).min(max), max),
     }
 }
+
+const FIRST_RECORDED: u32 = 16;
 
 /// Checks the input particles: finite and inside the container.
 pub(crate) fn validate_particles(
@@ -474,7 +478,8 @@ impl Fluid {
                     .iter()
                     .map(|p| p.velocity.length())
                     .fold(0.0, f32::max),
-                recorded: [params.max_iterations; 2],
+                recorded: [iterations_to_record(None, params.min_iterations, params.max_iterations);
+                    2],
             }
         });
         let mut sort = RadixSort::new(device, n);
