@@ -53,16 +53,8 @@ fn grad_w(d: vec3<f32>) -> vec3<f32> {
 // (each wall's share of the union's gradient), with each wall's velocity:
 // the container rests, colliders move.
 fn wall_rate(p: vec3<f32>, v: vec3<f32>) -> f32 {
-    let t = container_terms(p, colliders_empty(p));
-    var rate = dot(v, t.container);
-    for (var c = 0u; c < params.num_colliders; c++) {
-        let col = colliders[c];
-        let s = collider_surface(col, p);
-        let delta = s.dist / params.h;
-        let g = wall_share(wall_phi(delta), -2.0 / params.h * wall_g(delta) * s.normal, t.empty);
-        rate += dot(v - col.velocity, g);
-    }
-    return params.rest_density * rate;
+    let t = wall_terms(p);
+    return params.rest_density * (dot(v, t.gradient) - t.moving);
 }
 
 // A particle with too few neighbours (a splash, the free surface) gets no

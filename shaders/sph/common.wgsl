@@ -254,61 +254,48 @@ fn wall_density_fraction(p: vec3<f32>) -> f32 {
     return 1.0 - empty;
 }
 
-// One wall's share of the gradient of the union: grad phi_k prod_{l != k}
-// (1 - phi_l) = grad phi_k * empty / (1 - phi_k); phi_k <= 1/2, so the
-// division is safe.
-fn wall_share(phi: f32, grad: vec3<f32>, empty: f32) -> vec3<f32> {
-    return grad * (empty / (1.0 - phi));
-}
-
-// The walls' gradients of the union, in the order of wall_density_fraction:
-// 6 container planes (they rest) then the colliders.
+// The union's gradient in one pass over the walls: grad phi_k prod_{l != k}
+// (1 - phi_l) = empty * grad phi_k / (1 - phi_k), and phi_k <= 1/2, so the
+// division is safe. `moving` is the same sum dotted with each wall's
+// velocity (the container rests), for the walls' share of D rho / Dt.
 struct WallTerms {
-    empty: f32,         // prod (1 - phi_k)
-    container: vec3<f32>, // sum of the container planes' shares
+    gradient: vec3<f32>,  // grad of wall_density_fraction (points into the walls)
+    moving: f32,          // sum_k v_k . (share of the gradient from wall k)
 }
 
-fn container_terms(p: vec3<f32>, colliders_empty: f32) -> WallTerms {
+fn wall_terms(p: vec3<f32>) -> WallTerms {
     let h = params.h;
     let lo = (p - params.box_min) / h;
     let hi = (params.box_max - p) / h;
     let k = 2.0 / h;
-    var empty = colliders_empty;
-    var phis: array<f32, 6>;
-    for (var a = 0; a < 3; a++) {
-        phis[a] = wall_phi(lo[a]);
-        phis[a + 3] = wall_phi(hi[a]);
-        empty *= (1.0 - phis[a]) * (1.0 - phis[a + 3]);
-    }
-    var g = vec3<f32>(0.0);
+    var empty = 1.0;
+    var sum = vec3<f32>(0.0);
+    var moving = 0.0;
     for (var a = 0; a < 3; a++) {
         var n = vec3<f32>(0.0);
         n[a] = 1.0;
-        // grad phi points into the wall: -x for the low plane, +x for the high
-        g += wall_share(phis[a], -k * wall_g(lo[a]) * n, empty);
-        g += wall_share(phis[a + 3], k * wall_g(hi[a]) * n, empty);
+        // grad phi points into the wall: -axis for the low plane, +axis for the high
+        let phi_lo = wall_phi(lo[a]);
+        let phi_hi = wall_phi(hi[a]);
+        empty *= (1.0 - phi_lo) * (1.0 - phi_hi);
+        sum += (k * wall_g(hi[a]) / (1.0 - phi_hi) - k * wall_g(lo[a]) / (1.0 - phi_lo)) * n;
     }
-    return WallTerms(empty, g);
-}
-
-fn colliders_empty(p: vec3<f32>) -> f32 {
-    var empty = 1.0;
     for (var c = 0u; c < params.num_colliders; c++) {
-        empty *= 1.0 - wall_phi(collider_surface(colliders[c], p).dist / params.h);
+        let col = colliders[c];
+        let s = collider_surface(col, p);
+        let delta = s.dist / h;
+        let phi = wall_phi(delta);
+        empty *= 1.0 - phi;
+        let g = -k * wall_g(delta) / (1.0 - phi) * s.normal;
+        sum += g;
+        moving += dot(col.velocity, g);
     }
-    return empty;
+    return WallTerms(empty * sum, empty * moving);
 }
 
 // Gradient of the wall volume fraction (points into the walls).
 fn wall_density_gradient(p: vec3<f32>) -> vec3<f32> {
-    let t = container_terms(p, colliders_empty(p));
-    var g = t.container;
-    for (var c = 0u; c < params.num_colliders; c++) {
-        let s = collider_surface(colliders[c], p);
-        let delta = s.dist / params.h;
-        g += wall_share(wall_phi(delta), -2.0 / params.h * wall_g(delta) * s.normal, t.empty);
-    }
-    return g;
+    return wall_terms(p).gradient;
 }
 
 // Velocity after touching a solid with outward normal n moving at

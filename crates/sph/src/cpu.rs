@@ -526,51 +526,35 @@ pub fn wall_density_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3)
     1.0 - empty
 }
 
-/// `wall_share`: one wall's part of the union's gradient.
-pub fn wall_share(phi: f32, grad: Vec3, empty: f32) -> Vec3 {
-    grad * (empty / (1.0 - phi))
-}
-
-fn colliders_empty(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
-    colliders
-        .iter()
-        .map(|c| 1.0 - kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h))
-        .product()
-}
-
-/// `container_terms`: Π(1 − φ_k) over every wall, and the container
-/// planes' part of the gradient.
-pub fn container_terms(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> (f32, Vec3) {
+/// `wall_terms` in `shaders/sph/common.wgsl`: the union's gradient and its
+/// sum weighted by each wall's velocity, in one pass over the walls.
+pub fn wall_terms(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> (Vec3, f32) {
     let lo = (p - v3(sp.box_min)) / sp.h;
     let hi = (v3(sp.box_max) - p) / sp.h;
     let k = 2.0 / sp.h;
-    let mut empty = colliders_empty(sp, colliders, p);
-    let mut phis = [0.0f32; 6];
+    let mut empty = 1.0;
+    let mut sum = Vec3::ZERO;
+    let mut moving = 0.0;
     for a in 0..3 {
-        phis[a] = kernel::wall_phi(lo[a]);
-        phis[a + 3] = kernel::wall_phi(hi[a]);
-        empty *= (1.0 - phis[a]) * (1.0 - phis[a + 3]);
+        let (phi_lo, phi_hi) = (kernel::wall_phi(lo[a]), kernel::wall_phi(hi[a]));
+        empty *= (1.0 - phi_lo) * (1.0 - phi_hi);
+        sum += (k * kernel::wall_g(hi[a]) / (1.0 - phi_hi)
+            - k * kernel::wall_g(lo[a]) / (1.0 - phi_lo))
+            * Vec3::AXES[a];
     }
-    let mut g = Vec3::ZERO;
-    for a in 0..3 {
-        let n = Vec3::AXES[a];
-        g += wall_share(phis[a], -k * kernel::wall_g(lo[a]) * n, empty);
-        g += wall_share(phis[a + 3], k * kernel::wall_g(hi[a]) * n, empty);
+    for c in colliders {
+        let (dist, n) = collider_surface(sp, c, p);
+        let delta = dist / sp.h;
+        let phi = kernel::wall_phi(delta);
+        empty *= 1.0 - phi;
+        let g = -k * kernel::wall_g(delta) / (1.0 - phi) * n;
+        sum += g;
+        moving += v3(c.velocity).dot(g);
     }
-    (empty, g)
+    (empty * sum, empty * moving)
 }
 
 /// The gradient of [`wall_density_fraction`] (points into the walls).
 pub fn wall_density_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
-    let (empty, mut g) = container_terms(sp, colliders, p);
-    for c in colliders {
-        let (dist, n) = collider_surface(sp, c, p);
-        let delta = dist / sp.h;
-        g += wall_share(
-            kernel::wall_phi(delta),
-            -2.0 / sp.h * kernel::wall_g(delta) * n,
-            empty,
-        );
-    }
-    g
+    wall_terms(sp, colliders, p).0
 }

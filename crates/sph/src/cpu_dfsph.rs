@@ -6,8 +6,7 @@ use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::cpu::{
-    Grid, constrain, container_terms, pointer_accel, wall_density_fraction, wall_density_gradient,
-    wall_share,
+    Grid, constrain, pointer_accel, wall_density_fraction, wall_density_gradient, wall_terms,
 };
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::kernel;
@@ -77,19 +76,8 @@ pub fn grad_w(sp: &SimParams, d: Vec3) -> Vec3 {
 
 /// `wall_rate` in `shaders/dfsph/common.wgsl`.
 pub fn wall_rate(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) -> f32 {
-    let (empty, g) = container_terms(sp, colliders, p);
-    let mut rate = v.dot(g);
-    for c in colliders {
-        let (dist, n) = crate::cpu::collider_surface(sp, c, p);
-        let delta = dist / sp.h;
-        let g = wall_share(
-            kernel::wall_phi(delta),
-            -2.0 / sp.h * kernel::wall_g(delta) * n,
-            empty,
-        );
-        rate += (v - v3(c.velocity)).dot(g);
-    }
-    sp.rest_density * rate
+    let (gradient, moving) = wall_terms(sp, colliders, p);
+    sp.rest_density * (v.dot(gradient) - moving)
 }
 
 /// `dfsph::density`: (ρ, 0) per sorted slot, and α.
