@@ -65,6 +65,37 @@ fn workgroup_index(wid: vec3<u32>, nwg: vec3<u32>) -> u32 {
     return wid.x + wid.y * nwg.x;
 }
 
+// D rho_i / Dt of the current velocities: sum_j m (v_i - v_j) . grad K_ij
+// plus the walls' share. Both error passes start from it.
+fn compression_rate(i: u32) -> f32 {
+    let p = sorted_pos[i].xyz;
+    let v = sorted_vel[i].xyz;
+    var rate = wall_rate(p, v);
+    let count = neighbour_count(i);
+    for (var k = 0u; k < count; k++) {
+        let j = neighbour(i, k);
+        rate += params.mass * dot(v - sorted_vel[j].xyz, grad_w(p - sorted_pos[j].xyz));
+    }
+    return rate;
+}
+
+var<workgroup> error_sums: array<f32, 64>;
+
+// Sums the workgroup's errors into its slot of solver.partials, for
+// dfsph::solver_check. Every invocation of the workgroup must call it.
+fn store_error_sum(err: f32, lid: u32, wid: vec3<u32>, nwg: vec3<u32>) {
+    error_sums[lid] = err;
+    for (var s = 32u; s > 0u; s >>= 1u) {
+        workgroupBarrier();
+        if lid < s {
+            error_sums[lid] += error_sums[lid + s];
+        }
+    }
+    if lid == 0u {
+        solver.partials[workgroup_index(wid, nwg)] = error_sums[0];
+    }
+}
+
 fn error_groups() -> u32 {
     return (params.num_particles + WG - 1u) / WG;
 }

@@ -5,8 +5,6 @@
 // dfsph::solver_check. Only compression is corrected, so the solve never
 // pulls particles together.
 
-var<workgroup> sums: array<f32, 64>;
-
 @compute @workgroup_size(64)
 fn main(
     @builtin(global_invocation_id) gid: vec3<u32>,
@@ -17,27 +15,10 @@ fn main(
     let i = particle_index(gid, nwg);
     var err = 0.0;
     if i < params.num_particles {
-        let p = sorted_pos[i].xyz;
-        let v = sorted_vel[i].xyz;
-        var rate = wall_rate(p, v);
-        let count = neighbour_count(i);
-        for (var k = 0u; k < count; k++) {
-            let j = neighbour(i, k);
-            rate += params.mass * dot(v - sorted_vel[j].xyz, grad_w(p - sorted_pos[j].xyz));
-        }
         let full = sorted_state[i].x >= FULL_FRACTION * params.rest_density;
-        rate = select(0.0, max(rate, 0.0), full);
+        let rate = select(0.0, max(compression_rate(i), 0.0), full);
         sorted_solver[i].y = sorted_solver[i].x * rate / params.dt;
         err = rate * params.dt / params.rest_density;
     }
-    sums[lid] = err;
-    for (var s = 32u; s > 0u; s >>= 1u) {
-        workgroupBarrier();
-        if lid < s {
-            sums[lid] += sums[lid + s];
-        }
-    }
-    if lid == 0u {
-        solver.partials[workgroup_index(wid, nwg)] = sums[0];
-    }
+    store_error_sum(err, lid, wid, nwg);
 }
