@@ -11,16 +11,9 @@
 use std::time::Instant;
 
 use onde_sph::cpu::CpuFluid;
+use onde_sph::export::Summary;
 use onde_sph::setup::salva_dam_break;
 use onde_sph::{Fluid, FluidParams, ParticleState, Solver};
-
-fn compression(ps: &[ParticleState], rho0: f32) -> (f64, f64) {
-    let e = ps
-        .iter()
-        .map(|p| ((p.density - rho0).max(0.0) / rho0) as f64);
-    let (sum, max) = e.fold((0.0, 0.0f64), |(s, m), x| (s + x, m.max(x)));
-    (sum / ps.len() as f64, max)
-}
 
 #[derive(Default)]
 struct Row {
@@ -35,9 +28,9 @@ struct Row {
 
 impl Row {
     fn sample(&mut self, ps: &[ParticleState]) {
-        let (mean, max) = compression(ps, 1000.0);
-        self.mean = self.mean.max(mean);
-        self.max = self.max.max(max);
+        let s = Summary::of(ps, 0.0, 1000.0);
+        self.mean = self.mean.max(s.mean_density_error);
+        self.max = self.max.max(s.max_density_error);
     }
     fn print(&self, n: usize, solver: &str, path: &str) {
         let per = |i: u64| i as f64 / self.substeps.max(1) as f64;
@@ -90,9 +83,10 @@ fn cpu_run(params: FluidParams, particles: &[onde_sph::Particle], seconds: f64) 
         if row.frames > 1 {
             row.sample(&fluid.particles());
         }
-        let s = fluid.solver_stats();
-        row.iterations[0] += s.iterations[0] as u64;
-        row.iterations[1] += s.iterations[1] as u64;
+        if let Some(s) = fluid.solver_stats() {
+            row.iterations[0] += s.iterations[0] as u64;
+            row.iterations[1] += s.iterations[1] as u64;
+        }
     }
     row.wall = start.elapsed().as_secs_f64();
     row.simulated = fluid.time();

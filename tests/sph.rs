@@ -3,20 +3,11 @@
 
 mod common;
 
-use common::{Rng, gpu};
+use common::{Rng, assert_sane, gpu, jitter};
 use glam::Vec3;
 use onde_sph::cpu::{self, CpuFluid};
 use onde_sph::setup::fill_box;
 use onde_sph::{Aabb, Fluid, FluidParams, Particle, ParticleState, Solver};
-
-fn jitter(particles: &mut [Particle], rng: &mut Rng, pos: f32, vel: f32) {
-    for p in particles {
-        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
-        p.position += r * pos;
-        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
-        p.velocity += r * vel;
-    }
-}
 
 /// The defaults, with the seed's weakly compressible solver.
 fn wcsph_defaults() -> FluidParams {
@@ -67,19 +58,6 @@ fn mean_density(ps: &[ParticleState]) -> f64 {
 
 fn centre_of_mass(ps: &[ParticleState]) -> Vec3 {
     ps.iter().map(|p| p.position).sum::<Vec3>() / ps.len() as f32
-}
-
-fn assert_sane(params: &FluidParams, ps: &[ParticleState]) {
-    for (i, p) in ps.iter().enumerate() {
-        assert!(
-            p.position.is_finite() && p.velocity.is_finite(),
-            "particle {i} is NaN: {p:?}"
-        );
-        assert!(
-            params.container.contains(p.position),
-            "particle {i} escaped: {p:?}"
-        );
-    }
 }
 
 fn small_dam(n: usize, seed: u64) -> (FluidParams, Vec<Particle>) {

@@ -4,7 +4,9 @@
 
 use std::sync::OnceLock;
 
+use glam::Vec3;
 use onde_sph::device::{self, Gpu};
+use onde_sph::{FluidParams, Particle, ParticleState};
 
 pub fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
@@ -38,5 +40,29 @@ impl Rng {
     /// Uniform in [0, 1).
     pub fn unit(&mut self) -> f32 {
         (self.next_u32() >> 8) as f32 / (1u32 << 24) as f32
+    }
+}
+
+/// Moves each particle by up to ±pos/2 per axis and adds up to ±vel/2.
+pub fn jitter(particles: &mut [Particle], rng: &mut Rng, pos: f32, vel: f32) {
+    for p in particles {
+        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
+        p.position += r * pos;
+        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
+        p.velocity += r * vel;
+    }
+}
+
+/// No NaN, nothing outside the container.
+pub fn assert_sane(params: &FluidParams, ps: &[ParticleState]) {
+    for (i, p) in ps.iter().enumerate() {
+        assert!(
+            p.position.is_finite() && p.velocity.is_finite(),
+            "particle {i} is NaN: {p:?}"
+        );
+        assert!(
+            params.container.contains(p.position),
+            "particle {i} escaped: {p:?}"
+        );
     }
 }

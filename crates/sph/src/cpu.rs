@@ -5,7 +5,8 @@
 use glam::{IVec3, Vec3, Vec4};
 use rayon::prelude::*;
 
-use crate::cpu_dfsph::{self, Lists, SolveReport};
+use crate::cpu_dfsph::{self, Lists, Pass, SolveReport};
+use crate::fluid::recorded_iterations;
 use crate::fluid::{validate_colliders, validate_forces, validate_particles, validate_pointer};
 use crate::gpu_types::MAX_NEIGHBOURS;
 use crate::gpu_types::{GpuCollider, SimParams};
@@ -43,8 +44,10 @@ pub struct CpuFluid {
     time: f64,
     /// DFSPH: κ of both solves per particle, for the warm start.
     warm: Vec<[f32; 2]>,
+    /// DFSPH: the largest speed the next frame's dt is chosen from.
+    v_max: f32,
     /// DFSPH: what the last frame's solves did.
-    stats: SolverStats,
+    stats: Option<SolverStats>,
     /// Arrays of the last sub-step.
     pub stages: CpuStages,
 }
@@ -63,13 +66,11 @@ impl CpuFluid {
             pointer: None,
             time: 0.0,
             warm: vec![[0.0; 2]; particles.len()],
-            stats: SolverStats {
-                max_speed: particles
-                    .iter()
-                    .map(|p| p.velocity.length())
-                    .fold(0.0, f32::max),
-                ..Default::default()
-            },
+            v_max: particles
+                .iter()
+                .map(|p| p.velocity.length())
+                .fold(0.0, f32::max),
+            stats: None,
             stages: CpuStages::default(),
         })
     }
@@ -80,20 +81,16 @@ impl CpuFluid {
     pub fn time(&self) -> f64 {
         self.time
     }
-    /// DFSPH: what the last frame's solves did (exact, no read-back lag).
-    pub fn solver_stats(&self) -> SolverStats {
+    /// DFSPH: what the last frame's solves did (exact, no read-back lag);
+    /// `None` before the first frame and for WCSPH.
+    pub fn solver_stats(&self) -> Option<SolverStats> {
         self.stats
     }
 
     /// Sub-steps and their length for a frame of `dt`, as
     /// [`crate::Fluid::substeps_for`] chooses them.
     pub fn substeps_for(&self, dt: f32) -> (u32, f32) {
-        let bound = match self.params.solver {
-            Solver::Dfsph => self
-                .derived
-                .flow_dt(self.stats.max_speed + self.params.gravity.length() * dt.max(0.0)),
-            Solver::Wcsph => self.derived.max_dt,
-        };
+        let bound = self.derived.substep_bound(self.v_max, dt);
         substeps(dt, bound, self.params.max_substeps)
     }
 
@@ -138,15 +135,7 @@ impl CpuFluid {
         let (count, sub_dt) = self.substeps_for(dt);
         let gpu: Vec<GpuCollider> = self.colliders.iter().map(GpuCollider::from).collect();
         let mut stats = SolverStats::default();
-        let (min, max) = (self.params.min_iterations, self.params.max_iterations);
-        let had = self.time > 0.0;
-        let recorded = [0, 1].map(|k| {
-            crate::fluid::iterations_to_record(
-                had.then_some(self.stats.max_iterations[k]),
-                min,
-                max,
-            )
-        });
+        let recorded = recorded_iterations(self.stats.as_ref(), &self.params);
         for s in 0..count {
             let mut sp = SimParams::new(
                 &self.params,
@@ -176,7 +165,8 @@ impl CpuFluid {
             }
         }
         if self.params.solver == Solver::Dfsph && count > 0 {
-            self.stats = stats;
+            self.v_max = stats.max_speed;
+            self.stats = Some(stats);
         }
         for c in &mut self.colliders {
             c.prev_center = c.center;
@@ -190,35 +180,33 @@ impl CpuFluid {
     /// reorder → neighbours → density (ρ, α) → divergence solve → viscosity
     /// → density solve → integrate.
     pub fn dfsph_substep(&mut self, sp: &SimParams, colliders: &[GpuCollider]) {
-        let keys = hash(sp, &self.pos);
-        let (keys, order) = sort_pairs(&keys);
-        let start = ranges(&keys, sp.grid_dims.iter().product());
-        let pos: Vec<Vec4> = order.iter().map(|&i| self.pos[i as usize]).collect();
-        let mut vel: Vec<Vec3> = order
+        let (keys, order, start) = cell_order(sp, &self.pos);
+        let pos = gather(&order, &self.pos);
+        let mut vel: Vec<Vec3> = gather(&order, &self.vel)
             .iter()
-            .map(|&i| self.vel[i as usize].truncate())
+            .map(|v| v.truncate())
             .collect();
-        let warm: Vec<[f32; 2]> = order.iter().map(|&i| self.warm[i as usize]).collect();
-        let ext: Vec<Vec3> = order.iter().map(|&i| self.ext[i as usize]).collect();
+        let warm = gather(&order, &self.warm);
+        let ext = gather(&order, &self.ext);
         let grid = Grid {
             sp,
             start: &start,
             pos: &pos,
         };
         let data = cpu_dfsph::neighbours(&grid, MAX_NEIGHBOURS);
-        let lists = Lists {
-            n: pos.len(),
-            data: &data,
+        let pass = Pass {
+            sp,
+            pos: &pos,
+            lists: Lists {
+                n: pos.len(),
+                data: &data,
+            },
+            colliders,
         };
-        let (mut state, alpha) = cpu_dfsph::density(sp, &pos, &lists, colliders);
-        let none = vec![Vec3::ZERO; pos.len()];
-        let (kappa_div, div) = cpu_dfsph::solve(
-            sp, 0, &pos, &mut vel, &none, &state, &alpha, &warm, &lists, colliders,
-        );
-        let accel = cpu_dfsph::viscosity(sp, &pos, &vel, &state, &ext, &lists);
-        let (kappa_dens, dens) = cpu_dfsph::solve(
-            sp, 1, &pos, &mut vel, &accel, &state, &alpha, &warm, &lists, colliders,
-        );
+        let (mut state, alpha) = pass.density();
+        let (kappa_div, div) = pass.solve(0, &mut vel, &[], &state, &alpha, &warm);
+        let accel = pass.viscosity(&vel, &state, &ext);
+        let (kappa_dens, dens) = pass.solve(1, &mut vel, &accel, &state, &alpha, &warm);
         for (i, &id) in order.iter().enumerate() {
             let id = id as usize;
             let rho = state[i][0];
@@ -246,11 +234,9 @@ impl CpuFluid {
 
     /// hash → sort → ranges → reorder → density → forces → integrate.
     pub fn substep(&mut self, sp: &SimParams, colliders: &[GpuCollider]) {
-        let keys = hash(sp, &self.pos);
-        let (keys, order) = sort_pairs(&keys);
-        let start = ranges(&keys, sp.grid_dims.iter().product());
-        let sorted_pos: Vec<Vec4> = order.iter().map(|&i| self.pos[i as usize]).collect();
-        let sorted_vel: Vec<Vec4> = order.iter().map(|&i| self.vel[i as usize]).collect();
+        let (keys, order, start) = cell_order(sp, &self.pos);
+        let sorted_pos = gather(&order, &self.pos);
+        let sorted_vel = gather(&order, &self.vel);
         let grid = Grid {
             sp,
             start: &start,
@@ -286,6 +272,19 @@ impl CpuFluid {
             ..Default::default()
         };
     }
+}
+
+/// hash → sort → ranges: sorted keys, the particle in each sorted slot,
+/// and each cell's first slot.
+fn cell_order(sp: &SimParams, pos: &[Vec4]) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+    let (keys, order) = sort_pairs(&hash(sp, pos));
+    let start = ranges(&keys, sp.grid_dims.iter().product());
+    (keys, order, start)
+}
+
+/// `sph::reorder`: `src` in sorted order.
+fn gather<T: Copy>(order: &[u32], src: &[T]) -> Vec<T> {
+    order.iter().map(|&i| src[i as usize]).collect()
 }
 
 fn v3(a: [f32; 3]) -> Vec3 {

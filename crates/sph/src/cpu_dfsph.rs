@@ -80,173 +80,214 @@ pub fn wall_rate(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) ->
     sp.rest_density * (v.dot(gradient) - moving)
 }
 
-/// `dfsph::density`: (ρ, 0) per sorted slot, and α.
-pub fn density(
-    sp: &SimParams,
-    pos: &[Vec4],
-    lists: &Lists,
-    colliders: &[GpuCollider],
-) -> (Vec<[f32; 2]>, Vec<f32>) {
-    let (h, m) = (sp.h, sp.mass);
-    (0..pos.len())
-        .into_par_iter()
-        .map(|i| {
-            let p = pos[i].truncate();
-            let mut sum = kernel::w(0.0, h);
-            let mut grad_sum = Vec3::ZERO;
-            let mut grad_sq = 0.0;
-            lists.each(i, |j| {
-                let d = p - pos[j].truncate();
-                sum += kernel::w(d.length(), h);
-                let g = m * grad_w(sp, d);
-                grad_sum += g;
-                grad_sq += g.dot(g);
-            });
-            let rho = m * sum + sp.rest_density * wall_density_fraction(sp, colliders, p);
-            grad_sum += sp.rest_density * wall_density_gradient(sp, colliders, p);
-            let denom = grad_sum.dot(grad_sum) + grad_sq;
-            let floor = 1e-6 * (sp.rest_density / h) * (sp.rest_density / h);
-            let alpha = if denom > floor { 1.0 / denom } else { 0.0 };
-            ([rho, 0.0], alpha)
-        })
-        .unzip()
+/// What every DFSPH pass reads: the sub-step's parameters, the sorted
+/// positions, their neighbour lists and the colliders.
+pub struct Pass<'a> {
+    pub sp: &'a SimParams,
+    pub pos: &'a [Vec4],
+    pub lists: Lists<'a>,
+    pub colliders: &'a [GpuCollider],
 }
 
-/// Velocity change of slot i from the pressures `kappa` (p / ρ²):
-/// −dt (Σ_j m (κ_i + κ_j) ∇K_ij + κ_i ρ0 ∇φ_i).
-fn pressure_dv(
-    sp: &SimParams,
-    pos: &[Vec4],
-    lists: &Lists,
-    colliders: &[GpuCollider],
-    i: usize,
-    kappa: impl Fn(usize) -> f32,
-) -> Vec3 {
-    let p = pos[i].truncate();
-    let k_i = kappa(i);
-    let mut dv = Vec3::ZERO;
-    lists.each(i, |j| {
-        dv -= sp.mass * (k_i + kappa(j)) * grad_w(sp, p - pos[j].truncate());
-    });
-    dv -= k_i * sp.rest_density * wall_density_gradient(sp, colliders, p);
-    sp.dt * dv
-}
+impl Pass<'_> {
+    fn len(&self) -> usize {
+        self.pos.len()
+    }
 
-/// `dfsph::warm_start` for `solve` (0 divergence, 1 density): returns the
-/// kappa each slot starts from; `warm` is per sorted slot.
-#[allow(clippy::too_many_arguments)]
-pub fn warm_start(
-    sp: &SimParams,
-    solve: usize,
-    pos: &[Vec4],
-    vel: &mut [Vec3],
-    accel: &[Vec3],
-    state: &[[f32; 2]],
-    warm: &[[f32; 2]],
-    lists: &Lists,
-    colliders: &[GpuCollider],
-) -> Vec<f32> {
-    let share = if solve == 1 {
-        sp.warm_density
-    } else {
-        sp.warm_divergence
-    };
-    // only particles at rest density or above (divergence: with enough
-    // neighbours) start from their old pressure
-    let threshold = if solve == 1 { 1.0 } else { FULL_FRACTION };
-    let kappa = |i: usize| {
-        if state[i][0] >= threshold * sp.rest_density {
-            share * warm[i][solve]
+    fn at(&self, i: usize) -> Vec3 {
+        self.pos[i].truncate()
+    }
+
+    /// `dfsph::density`: (ρ, 0) per sorted slot, and α.
+    pub fn density(&self) -> (Vec<[f32; 2]>, Vec<f32>) {
+        let (sp, h, m) = (self.sp, self.sp.h, self.sp.mass);
+        (0..self.len())
+            .into_par_iter()
+            .map(|i| {
+                let p = self.at(i);
+                let mut sum = kernel::w(0.0, h);
+                let mut grad_sum = Vec3::ZERO;
+                let mut grad_sq = 0.0;
+                self.lists.each(i, |j| {
+                    let d = p - self.at(j);
+                    sum += kernel::w(d.length(), h);
+                    let g = m * grad_w(sp, d);
+                    grad_sum += g;
+                    grad_sq += g.dot(g);
+                });
+                let rho = m * sum + sp.rest_density * wall_density_fraction(sp, self.colliders, p);
+                grad_sum += sp.rest_density * wall_density_gradient(sp, self.colliders, p);
+                let denom = grad_sum.dot(grad_sum) + grad_sq;
+                let floor = 1e-6 * (sp.rest_density / h) * (sp.rest_density / h);
+                let alpha = if denom > floor { 1.0 / denom } else { 0.0 };
+                ([rho, 0.0], alpha)
+            })
+            .unzip()
+    }
+
+    /// Velocity change of slot i from the pressures `kappa` (p / ρ²):
+    /// −dt (Σ_j m (κ_i + κ_j) ∇K_ij + κ_i ρ0 ∇φ_i).
+    fn pressure_dv(&self, i: usize, kappa: impl Fn(usize) -> f32) -> Vec3 {
+        let sp = self.sp;
+        let p = self.at(i);
+        let k_i = kappa(i);
+        let mut dv = Vec3::ZERO;
+        self.lists.each(i, |j| {
+            dv -= sp.mass * (k_i + kappa(j)) * grad_w(sp, p - self.at(j));
+        });
+        dv -= k_i * sp.rest_density * wall_density_gradient(sp, self.colliders, p);
+        sp.dt * dv
+    }
+
+    /// Adds each slot's `pressure_dv` to `vel`.
+    fn push(&self, vel: &mut [Vec3], kappa: impl Fn(usize) -> f32 + Sync) {
+        let dv: Vec<Vec3> = (0..self.len())
+            .into_par_iter()
+            .map(|i| self.pressure_dv(i, &kappa))
+            .collect();
+        vel.iter_mut().zip(dv).for_each(|(v, d)| *v += d);
+    }
+
+    /// `dfsph::warm_start` for `solve` (0 divergence, 1 density): returns
+    /// the kappa each slot starts from; `warm` is per sorted slot. Before
+    /// the density solve, `vel` first gains dt `accel`.
+    pub fn warm_start(
+        &self,
+        solve: usize,
+        vel: &mut [Vec3],
+        accel: &[Vec3],
+        state: &[[f32; 2]],
+        warm: &[[f32; 2]],
+    ) -> Vec<f32> {
+        let sp = self.sp;
+        let share = if solve == 1 {
+            sp.warm_density
         } else {
-            0.0
-        }
-    };
-    let updated: Vec<Vec3> = (0..pos.len())
-        .into_par_iter()
-        .map(|i| {
-            let v = if solve == 1 {
-                vel[i] + sp.dt * accel[i]
+            sp.warm_divergence
+        };
+        // only particles at rest density or above (divergence: with enough
+        // neighbours) start from their old pressure
+        let threshold = if solve == 1 { 1.0 } else { FULL_FRACTION };
+        let kappa = |i: usize| {
+            if state[i][0] >= threshold * sp.rest_density {
+                share * warm[i][solve]
             } else {
-                vel[i]
-            };
-            v + pressure_dv(sp, pos, lists, colliders, i, kappa)
-        })
-        .collect();
-    vel.copy_from_slice(&updated);
-    (0..pos.len()).map(kappa).collect()
-}
-
-/// The compression rate D ρ_i / Dt of the velocities `vel`.
-fn rate(
-    sp: &SimParams,
-    pos: &[Vec4],
-    vel: &[Vec3],
-    lists: &Lists,
-    colliders: &[GpuCollider],
-    i: usize,
-) -> f32 {
-    let p = pos[i].truncate();
-    let v = vel[i];
-    let mut rate = wall_rate(sp, colliders, p, v);
-    lists.each(i, |j| {
-        rate += sp.mass * (v - vel[j]).dot(grad_w(sp, p - pos[j].truncate()));
-    });
-    rate
-}
-
-/// `dfsph::divergence_error` (solve 0) or `dfsph::density_error` (solve 1):
-/// this iteration's κ per slot and the mean error.
-#[allow(clippy::too_many_arguments)]
-pub fn error(
-    sp: &SimParams,
-    solve: usize,
-    pos: &[Vec4],
-    vel: &[Vec3],
-    state: &[[f32; 2]],
-    alpha: &[f32],
-    lists: &Lists,
-    colliders: &[GpuCollider],
-) -> (Vec<f32>, f32) {
-    let (src, err): (Vec<f32>, Vec<f32>) = (0..pos.len())
-        .into_par_iter()
-        .map(|i| {
-            let r = rate(sp, pos, vel, lists, colliders, i);
-            if solve == 0 {
-                let full = state[i][0] >= FULL_FRACTION * sp.rest_density;
-                let r = if full { r.max(0.0) } else { 0.0 };
-                (alpha[i] * r / sp.dt, r * sp.dt / sp.rest_density)
-            } else {
-                let excess = (state[i][0] + sp.dt * r - sp.rest_density).max(0.0);
-                (
-                    alpha[i] * excess / (sp.dt * sp.dt),
-                    excess / sp.rest_density,
-                )
+                0.0
             }
-        })
-        .unzip();
-    let total: f64 = err.iter().map(|&e| e as f64).sum();
-    (src, (total / pos.len() as f64) as f32)
-}
+        };
+        if solve == 1 {
+            vel.iter_mut()
+                .zip(accel)
+                .for_each(|(v, a)| *v += sp.dt * *a);
+        }
+        self.push(vel, kappa);
+        (0..self.len()).map(kappa).collect()
+    }
 
-/// `dfsph::pressure_solve`: one iteration with the error pass's κ; adds
-/// each κ_i to `kappa_sum`.
-pub fn pressure_solve(
-    sp: &SimParams,
-    pos: &[Vec4],
-    vel: &mut [Vec3],
-    kappa: &[f32],
-    kappa_sum: &mut [f32],
-    lists: &Lists,
-    colliders: &[GpuCollider],
-) {
-    let kappa = |i: usize| kappa[i];
-    let dv: Vec<Vec3> = (0..pos.len())
-        .into_par_iter()
-        .map(|i| pressure_dv(sp, pos, lists, colliders, i, kappa))
-        .collect();
-    for i in 0..pos.len() {
-        vel[i] += dv[i];
-        kappa_sum[i] += kappa(i);
+    /// The compression rate D ρ_i / Dt of the velocities `vel`.
+    fn rate(&self, vel: &[Vec3], i: usize) -> f32 {
+        let (sp, p, v) = (self.sp, self.at(i), vel[i]);
+        let mut rate = wall_rate(sp, self.colliders, p, v);
+        self.lists.each(i, |j| {
+            rate += sp.mass * (v - vel[j]).dot(grad_w(sp, p - self.at(j)));
+        });
+        rate
+    }
+
+    /// `dfsph::divergence_error` (solve 0) or `dfsph::density_error`
+    /// (solve 1): this iteration's κ per slot and the mean error.
+    pub fn error(
+        &self,
+        solve: usize,
+        vel: &[Vec3],
+        state: &[[f32; 2]],
+        alpha: &[f32],
+    ) -> (Vec<f32>, f32) {
+        let sp = self.sp;
+        let (kappa, err): (Vec<f32>, Vec<f32>) = (0..self.len())
+            .into_par_iter()
+            .map(|i| {
+                let r = self.rate(vel, i);
+                if solve == 0 {
+                    let full = state[i][0] >= FULL_FRACTION * sp.rest_density;
+                    let r = if full { r.max(0.0) } else { 0.0 };
+                    (alpha[i] * r / sp.dt, r * sp.dt / sp.rest_density)
+                } else {
+                    let excess = (state[i][0] + sp.dt * r - sp.rest_density).max(0.0);
+                    (
+                        alpha[i] * excess / (sp.dt * sp.dt),
+                        excess / sp.rest_density,
+                    )
+                }
+            })
+            .unzip();
+        let total: f64 = err.iter().map(|&e| e as f64).sum();
+        (kappa, (total / self.len() as f64) as f32)
+    }
+
+    /// `dfsph::pressure_solve`: one iteration with the error pass's κ; adds
+    /// each κ_i to `kappa_sum`.
+    pub fn pressure_solve(&self, vel: &mut [Vec3], kappa: &[f32], kappa_sum: &mut [f32]) {
+        self.push(vel, |i| kappa[i]);
+        kappa_sum.iter_mut().zip(kappa).for_each(|(s, k)| *s += k);
+    }
+
+    /// A whole solve, with `dfsph::solver_check`'s stopping rule: returns
+    /// the κ sums per slot and what it did.
+    pub fn solve(
+        &self,
+        solve: usize,
+        vel: &mut [Vec3],
+        accel: &[Vec3],
+        state: &[[f32; 2]],
+        alpha: &[f32],
+        warm: &[[f32; 2]],
+    ) -> (Vec<f32>, SolveReport) {
+        let sp = self.sp;
+        let mut kappa_sum = self.warm_start(solve, vel, accel, state, warm);
+        let (tol, cap) = if solve == 1 {
+            (sp.density_tolerance, sp.max_iterations_density)
+        } else {
+            (sp.divergence_tolerance, sp.max_iterations)
+        };
+        let mut iterations = 0;
+        loop {
+            let (kappa, err) = self.error(solve, vel, state, alpha);
+            let converged = iterations >= sp.min_iterations && err <= tol;
+            if converged || iterations >= cap {
+                let report = SolveReport {
+                    iterations,
+                    error: err,
+                };
+                return (kappa_sum, report);
+            }
+            iterations += 1;
+            self.pressure_solve(vel, &kappa, &mut kappa_sum);
+        }
+    }
+
+    /// `dfsph::viscosity`: the non-pressure accelerations (external forces
+    /// are given per sorted slot, in N).
+    pub fn viscosity(&self, vel: &[Vec3], state: &[[f32; 2]], ext: &[Vec3]) -> Vec<Vec3> {
+        let sp = self.sp;
+        (0..self.len())
+            .into_par_iter()
+            .map(|i| {
+                let p = self.at(i);
+                let v = vel[i];
+                let mut f = Vec3::ZERO;
+                self.lists.each(i, |j| {
+                    let r = (p - self.at(j)).length();
+                    if r > 0.0 {
+                        f += (vel[j] - v) / state[j][0] * kernel::lap(r, sp.h);
+                    }
+                });
+                sp.mass * sp.viscosity * f / state[i][0]
+                    + v3(sp.gravity)
+                    + ext[i] / sp.mass
+                    + pointer_accel(sp, p)
+            })
+            .collect()
     }
 }
 
@@ -256,80 +297,6 @@ pub struct SolveReport {
     pub iterations: u32,
     /// Mean error at the last check (fraction).
     pub error: f32,
-}
-
-/// A whole solve, with `dfsph::solver_check`'s stopping rule: returns the
-/// κ sums per slot and what it did.
-#[allow(clippy::too_many_arguments)]
-pub fn solve(
-    sp: &SimParams,
-    solve: usize,
-    pos: &[Vec4],
-    vel: &mut [Vec3],
-    accel: &[Vec3],
-    state: &[[f32; 2]],
-    alpha: &[f32],
-    warm: &[[f32; 2]],
-    lists: &Lists,
-    colliders: &[GpuCollider],
-) -> (Vec<f32>, SolveReport) {
-    let mut kappa_sum = warm_start(sp, solve, pos, vel, accel, state, warm, lists, colliders);
-    let tol = if solve == 1 {
-        sp.density_tolerance
-    } else {
-        sp.divergence_tolerance
-    };
-    let mut iterations = 0;
-    loop {
-        let (kappa, err) = error(sp, solve, pos, vel, state, alpha, lists, colliders);
-        let converged = iterations >= sp.min_iterations && err <= tol;
-        let cap = if solve == 1 {
-            sp.max_iterations_density
-        } else {
-            sp.max_iterations
-        };
-        if converged || iterations >= cap {
-            return (
-                kappa_sum,
-                SolveReport {
-                    iterations,
-                    error: err,
-                },
-            );
-        }
-        iterations += 1;
-        pressure_solve(sp, pos, vel, &kappa, &mut kappa_sum, lists, colliders);
-    }
-}
-
-/// `dfsph::viscosity`: the non-pressure accelerations (external forces are
-/// given per sorted slot, in N).
-pub fn viscosity(
-    sp: &SimParams,
-    pos: &[Vec4],
-    vel: &[Vec3],
-    state: &[[f32; 2]],
-    ext: &[Vec3],
-    lists: &Lists,
-) -> Vec<Vec3> {
-    (0..pos.len())
-        .into_par_iter()
-        .map(|i| {
-            let p = pos[i].truncate();
-            let v = vel[i];
-            let mut f = Vec3::ZERO;
-            lists.each(i, |j| {
-                let r = (p - pos[j].truncate()).length();
-                if r > 0.0 {
-                    f += (vel[j] - v) / state[j][0] * kernel::lap(r, sp.h);
-                }
-            });
-            sp.mass * sp.viscosity * f / state[i][0]
-                + v3(sp.gravity)
-                + ext[i] / sp.mass
-                + pointer_accel(sp, p)
-        })
-        .collect()
 }
 
 /// `dfsph::integrate` for one slot: position and velocity after the speed

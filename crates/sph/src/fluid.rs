@@ -128,18 +128,23 @@ struct Dfsph {
     recorded: [u32; 2],
 }
 
-/// Iterations to record for a solve that recently needed `needed` at most
-/// (`None`: no read-back yet, then 16): twice that, at least 4 more, within
-/// `min + 1 ..= max`. A solve that used them all doubles the next frame's.
-/// (16 at first, not `max`: on OpenGL a submission holds the context while
-/// it runs, and 600 dispatches of a first frame held it past wgpu's 6 s.)
-/// On lavapipe an empty indirect dispatch still costs ~0.14 ms, so
-/// recording `max_iterations` every sub-step would cost more than the solve.
-pub(crate) fn iterations_to_record(needed: Option<u32>, min: u32, max: u32) -> u32 {
-    match needed {
-        Some(n) => (2 * n).max(n + 4).clamp((min + 1).min(max), max),
-        None => FIRST_RECORDED.clamp((min + 1).min(max), max),
-    }
+/// Iterations to record per solve, [divergence, density], after a frame
+/// whose solves did `recent` (`None`: no read-back yet, then 16): twice the
+/// most a sub-step needed, at least 4 more, within `min + 1 ..= max`. A
+/// solve that used them all doubles the next frame's. On lavapipe an empty
+/// indirect dispatch still costs ~0.14 ms, so recording `max_iterations`
+/// every sub-step would cost more than the solve; and on OpenGL a
+/// submission holds the context while it runs, and the 600 dispatches of a
+/// first frame at `max` held it past wgpu's 6 s.
+pub(crate) fn recorded_iterations(recent: Option<&SolverStats>, p: &FluidParams) -> [u32; 2] {
+    let (min, max) = (p.min_iterations, p.max_iterations);
+    [0, 1].map(|k| {
+        let wanted = recent.map_or(FIRST_RECORDED, |s| {
+            let n = s.max_iterations[k];
+            (2 * n).max(n + 4)
+        });
+        wanted.clamp((min + 1).min(max), max)
+    })
 }
 
 const FIRST_RECORDED: u32 = 16;
@@ -372,18 +377,7 @@ impl Fluid {
             },
             count: None,
         }];
-        entries.extend(
-            (1..=STORAGE_BINDINGS).map(|binding| wgpu::BindGroupLayoutEntry {
-                binding,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: false },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }),
-        );
+        entries.extend((1..=STORAGE_BINDINGS).map(|b| sort::storage(b, false)));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("sph"),
             entries: &entries,
@@ -445,16 +439,7 @@ impl Fluid {
         let dfsph = df.then(|| {
             let ctl_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("dfsph::ctl"),
-                entries: &[wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: false },
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                }],
+                entries: &[sort::storage(0, false)],
             });
             let ctl_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("dfsph::ctl"),
@@ -478,8 +463,7 @@ impl Fluid {
                     .iter()
                     .map(|p| p.velocity.length())
                     .fold(0.0, f32::max),
-                recorded: [iterations_to_record(None, params.min_iterations, params.max_iterations);
-                    2],
+                recorded: recorded_iterations(None, &params),
             }
         });
         let mut sort = RadixSort::new(device, n);
@@ -600,12 +584,8 @@ impl Fluid {
 
     /// The longest sub-step a frame of `dt` may take now (s).
     pub fn substep_bound(&self, dt: f32) -> f32 {
-        match &self.dfsph {
-            Some(d) => self
-                .derived
-                .flow_dt(d.v_max + self.params.gravity.length() * dt.max(0.0)),
-            None => self.derived.max_dt,
-        }
+        let v_max = self.dfsph.as_ref().map_or(0.0, |d| d.v_max);
+        self.derived.substep_bound(v_max, dt)
     }
 
     /// The pass names of a sub-step of the running solver, in order.
@@ -638,9 +618,7 @@ impl Fluid {
             if let Some(stats) = stats {
                 d.v_max = stats.max_speed;
             }
-            let (min, max) = (self.params.min_iterations, self.params.max_iterations);
-            d.recorded =
-                [0, 1].map(|k| iterations_to_record(stats.map(|s| s.max_iterations[k]), min, max));
+            d.recorded = recorded_iterations(stats.as_ref(), &self.params);
         }
         let (count, sub_dt) = self.substeps_for(dt);
         if count == 0 {

@@ -129,6 +129,8 @@ pub struct DerivedParams {
     pub spacing: f32,
     pub cfl: f32,
     pub solver: Solver,
+    /// |g| (m/s²).
+    pub gravity: f32,
     /// Grid cell side, = kernel support 2h (m).
     pub cell_size: f32,
     pub grid_dims: UVec3,
@@ -148,6 +150,13 @@ impl DerivedParams {
             }
             Solver::Dfsph => self.max_dt,
         }
+    }
+    /// The longest sub-step a frame of `frame_dt` may take, for a fluid
+    /// whose fastest particle moved at `v_max` in a recent frame: WCSPH's
+    /// fixed bound, or DFSPH's [`Self::flow_dt`] of `v_max` raised by what
+    /// gravity can add in the frame.
+    pub fn substep_bound(&self, v_max: f32, frame_dt: f32) -> f32 {
+        self.flow_dt(v_max + self.gravity * frame_dt.max(0.0))
     }
     /// The speed cap for a sub-step of `dt`: WCSPH's sound speed, or for
     /// DFSPH one spacing per sub-step (2.5 times the flow bound at λ = 0.4),
@@ -296,6 +305,7 @@ impl FluidParams {
             spacing: s,
             cfl: self.cfl,
             solver: self.solver,
+            gravity: g,
             cell_size: 2.0 * h,
             grid_dims: grid_dims(&self.container, 2.0 * h),
         })

@@ -40,7 +40,8 @@ pub struct SortBinding {
     backward: wgpu::BindGroup,
 }
 
-fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
+/// A storage buffer seen by compute shaders (the fluid's passes use it too).
+pub(crate) fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE,
