@@ -3,9 +3,10 @@
 
 mod common;
 
-use common::{Rng, gpu, serial};
+use common::{Rng, assert_sane, gpu, jitter, serial};
 use glam::Vec3;
 use onde_sph::cpu::CpuFluid;
+use onde_sph::export::Summary;
 use onde_sph::setup::{dam_break, fill_box};
 use onde_sph::{Aabb, Fluid, FluidParams, Particle, ParticleState};
 
@@ -26,38 +27,10 @@ fn frame(fluid: &mut Fluid, dt: f32) -> onde_sph::StepReport {
     report
 }
 
-fn jitter(particles: &mut [Particle], rng: &mut Rng, pos: f32, vel: f32) {
-    for p in particles {
-        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
-        p.position += r * pos;
-        let r = Vec3::new(rng.unit(), rng.unit(), rng.unit()) - 0.5;
-        p.velocity += r * vel;
-    }
-}
-
-fn assert_sane(params: &FluidParams, ps: &[ParticleState]) {
-    for (i, p) in ps.iter().enumerate() {
-        assert!(
-            p.position.is_finite() && p.velocity.is_finite(),
-            "particle {i} is NaN: {p:?}"
-        );
-        assert!(
-            params.container.contains(p.position),
-            "particle {i} escaped: {p:?}"
-        );
-    }
-}
-
-/// Mean and max compression max(ρ − ρ0, 0) / ρ0.
+/// Mean and max compression max(ρ − ρ0, 0) / ρ0, as the stats report it.
 fn compression(ps: &[ParticleState], rho0: f32) -> (f64, f64) {
-    let e: Vec<f64> = ps
-        .iter()
-        .map(|p| ((p.density - rho0).max(0.0) / rho0) as f64)
-        .collect();
-    (
-        e.iter().sum::<f64>() / e.len() as f64,
-        e.iter().copied().fold(0.0, f64::max),
-    )
+    let s = Summary::of(ps, 0.0, rho0);
+    (s.mean_density_error, s.max_density_error)
 }
 
 #[test]
@@ -249,7 +222,12 @@ fn dam_break_stays_incompressible_for_2000_substeps() {
         assert!(mean <= 1e-3, "sub-step {substeps}: mean compression {mean}");
         // target 3 %: Vulkan reads 1.6 % at worst, OpenGL's trajectory once
         // 3.35 % (one particle, one frame, sub-step 100); see BENCHMARKS.md
-        assert!(max <= 0.04, "sub-step {substeps}: max compression {max}");
+        assert!(
+            max <= 0.04,
+            "sub-step {substeps}: max compression {max}; solves {:?}, recorded {:?}",
+            fluid.solver_stats(),
+            fluid.recorded_iterations()
+        );
     }
     eprintln!(
         "dam break: {substeps} sub-steps, {:.2} s, worst mean compression {:.2e}, max {:.2e}",
