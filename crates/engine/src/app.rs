@@ -73,6 +73,7 @@ pub fn run(options: AppOptions) -> anyhow::Result<()> {
         drag: None,
         cursor: None,
         last_frame: None,
+        started: None,
         fps: FpsCounter::default(),
         message: None,
         show_help: false,
@@ -320,6 +321,8 @@ pub struct App {
     drag: Option<Drag>,
     cursor: Option<Vec2>,
     last_frame: Option<Instant>,
+    /// When the first frame was drawn (the exit log's wall time).
+    started: Option<Instant>,
     fps: FpsCounter,
     message: Option<(String, bool, Instant)>,
     show_help: bool,
@@ -525,6 +528,7 @@ impl App {
             .clamp(0.0, 0.1);
         self.last_frame = Some(now);
         self.fps.tick(now);
+        self.started.get_or_insert(now);
 
         // input → camera and pointer
         let game = &mut self.game;
@@ -635,6 +639,7 @@ impl App {
         gfx.window.pre_present_notify();
         gfx.queue.present(frame);
         game.end_frame();
+        let status = game.hook.status().unwrap_or_default();
         if let Some(path) = game.hook.take_level_request() {
             self.switch_level(path);
         }
@@ -642,10 +647,12 @@ impl App {
         self.frames += 1;
         if self.exit_after_frames.is_some_and(|n| self.frames >= n) {
             log::info!(
-                "{} frames drawn, exiting; last second: {:.1} fps ({:.1} ms per frame)",
+                "{} frames drawn in {:.1} s, exiting; last second: {:.1} fps ({:.1} ms per frame); {}",
                 self.frames,
+                self.started.map_or(0.0, |t| t.elapsed().as_secs_f32()),
                 self.fps.fps,
-                self.fps.frame_ms
+                self.fps.frame_ms,
+                status
             );
             event_loop.exit();
         }
