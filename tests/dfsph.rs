@@ -220,10 +220,8 @@ fn dam_break_stays_incompressible_for_2000_substeps() {
         let (mean, max) = compression(&ps, params.rest_density);
         worst = (worst.0.max(mean), worst.1.max(max));
         assert!(mean <= 1e-3, "sub-step {substeps}: mean compression {mean}");
-        // target 3 %: Vulkan reads 1.6 % at worst, OpenGL's trajectory once
-        // 3.35 % (one particle, one frame, sub-step 100); see BENCHMARKS.md
         assert!(
-            max <= 0.04,
+            max <= 0.03,
             "sub-step {substeps}: max compression {max}; solves {:?}, recorded {:?}",
             fluid.solver_stats(),
             fluid.recorded_iterations()

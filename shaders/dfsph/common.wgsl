@@ -22,7 +22,7 @@ struct SolverCtl {
 struct Solver {
     frame: FrameStats,
     ctl: array<SolverCtl, 2>,
-    partials: array<f32>,           // one error sum per workgroup of an error pass
+    partials: array<vec2<f32>>,     // per workgroup of an error pass: error sum, largest error
 }
 
 @group(0) @binding(12) var<storage, read_write> warm: array<vec4<f32>>;          // per particle: kappa divergence, kappa density
@@ -57,6 +57,11 @@ fn wall_rate(p: vec3<f32>, v: vec3<f32>) -> f32 {
     return params.rest_density * (dot(v, t.gradient) - t.moving);
 }
 
+// A solve stops only once no particle's error exceeds this many times the
+// tolerance: the mean alone let one particle of a dam break's impact sit at
+// 5 % compression while the mean read 0.02 %.
+const MAX_ERROR_FACTOR: f32 = 20.0;
+
 // A particle with too few neighbours (a splash, the free surface) gets no
 // divergence solve: its velocity divergence is not meaningful there.
 const FULL_FRACTION: f32 = 0.8;
@@ -79,16 +84,19 @@ fn compression_rate(i: u32) -> f32 {
     return rate;
 }
 
-var<workgroup> error_sums: array<f32, 64>;
+var<workgroup> error_sums: array<vec2<f32>, 64>;
 
-// Sums the workgroup's errors into its slot of solver.partials, for
-// dfsph::solver_check. Every invocation of the workgroup must call it.
+// The workgroup's error sum and largest error into its slot of
+// solver.partials, for dfsph::solver_check. Every invocation of the
+// workgroup must call it.
 fn store_error_sum(err: f32, lid: u32, wid: vec3<u32>, nwg: vec3<u32>) {
-    error_sums[lid] = err;
+    error_sums[lid] = vec2<f32>(err, err);
     for (var s = 32u; s > 0u; s >>= 1u) {
         workgroupBarrier();
         if lid < s {
-            error_sums[lid] += error_sums[lid + s];
+            let a = error_sums[lid];
+            let b = error_sums[lid + s];
+            error_sums[lid] = vec2<f32>(a.x + b.x, max(a.y, b.y));
         }
     }
     if lid == 0u {

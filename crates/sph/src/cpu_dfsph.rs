@@ -13,6 +13,8 @@ use crate::kernel;
 
 /// `FULL_FRACTION` in `shaders/dfsph/common.wgsl`.
 pub const FULL_FRACTION: f32 = 0.8;
+/// `MAX_ERROR_FACTOR` in `shaders/dfsph/common.wgsl`.
+pub const MAX_ERROR_FACTOR: f32 = 20.0;
 
 fn v3(a: [f32; 3]) -> Vec3 {
     Vec3::from_array(a)
@@ -195,14 +197,14 @@ impl Pass<'_> {
     }
 
     /// `dfsph::divergence_error` (solve 0) or `dfsph::density_error`
-    /// (solve 1): this iteration's κ per slot and the mean error.
+    /// (solve 1): this iteration's κ per slot, the mean and the largest error.
     pub fn error(
         &self,
         solve: usize,
         vel: &[Vec3],
         state: &[[f32; 2]],
         alpha: &[f32],
-    ) -> (Vec<f32>, f32) {
+    ) -> (Vec<f32>, f32, f32) {
         let sp = self.sp;
         let (kappa, err): (Vec<f32>, Vec<f32>) = (0..self.len())
             .into_par_iter()
@@ -222,7 +224,8 @@ impl Pass<'_> {
             })
             .unzip();
         let total: f64 = err.iter().map(|&e| e as f64).sum();
-        (kappa, (total / self.len() as f64) as f32)
+        let largest = err.iter().copied().fold(0.0, f32::max);
+        (kappa, (total / self.len() as f64) as f32, largest)
     }
 
     /// `dfsph::pressure_solve`: one iteration with the error pass's κ; adds
@@ -252,8 +255,9 @@ impl Pass<'_> {
         };
         let mut iterations = 0;
         loop {
-            let (kappa, err) = self.error(solve, vel, state, alpha);
-            let converged = iterations >= sp.min_iterations && err <= tol;
+            let (kappa, err, largest) = self.error(solve, vel, state, alpha);
+            let converged =
+                iterations >= sp.min_iterations && err <= tol && largest <= MAX_ERROR_FACTOR * tol;
             if converged || iterations >= cap {
                 let report = SolveReport {
                     iterations,

@@ -358,7 +358,7 @@ impl Fluid {
                 },
             ),
             sorted_solver: empty("dfsph::sorted_solver", if df { 16 * n64 } else { 16 }),
-            solver: empty("dfsph::solver", HEAD_BYTES + 4 * n64.div_ceil(WG as u64)),
+            solver: empty("dfsph::solver", HEAD_BYTES + 8 * n64.div_ceil(WG as u64)),
             args: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("dfsph::args"),
                 size: 32,
