@@ -12,6 +12,7 @@ use std::process::ExitCode;
 use anyhow::Context as _;
 use clap::Parser;
 use onde_engine::fluid_hook::{Controls, SphHook};
+use onde_engine::fluid_render::ColorMode;
 use onde_engine::sim::{HeadlessOptions, SizeOptions, build_fluid, run_headless};
 use onde_engine::{AppOptions, DEFAULT_LEVEL, Scene, load_level, resolve_level};
 
@@ -61,6 +62,19 @@ struct Cli {
     /// With --headless: JSON lines of statistics, one per frame.
     #[arg(long, requires = "headless")]
     stats: Option<PathBuf>,
+    /// The water's colour: speed, density, water or pressure (the panel can change it).
+    #[arg(long, default_value = "speed", value_parser = parse_color)]
+    color: ColorMode,
+}
+
+fn parse_color(name: &str) -> Result<ColorMode, String> {
+    ColorMode::ALL
+        .into_iter()
+        .find(|m| m.label() == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = ColorMode::ALL.iter().map(|m| m.label()).collect();
+            format!("unknown colour mode `{name}`: one of {}", names.join(", "))
+        })
 }
 
 fn main() -> ExitCode {
@@ -95,6 +109,7 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
         size: SizeOptions {
             particles: cli.particles.map(|n| n as usize),
         },
+        color_mode: cli.color,
         ..Controls::default()
     };
     if cli.headless {

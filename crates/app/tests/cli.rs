@@ -37,6 +37,12 @@ fn bad_arguments_are_refused_by_name() {
     let (code, _, err) = onde(&["--export-dir", "/tmp/x"]);
     assert_eq!(code, 2);
     assert!(err.contains("--headless"), "{err}");
+    let (code, _, err) = onde(&["--color", "pink"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--color") && err.contains("speed, density, water, pressure"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -85,7 +91,23 @@ fn headless_run_writes_stats_and_a_summary() {
         out.contains("4 frames") && out.contains("2 PLY files"),
         "{out}"
     );
-    assert_eq!(std::fs::read_to_string(&stats).unwrap().lines().count(), 4);
+    let lines = std::fs::read_to_string(&stats).unwrap();
+    assert_eq!(lines.lines().count(), 4);
+    // DFSPH by default: every line says what the solves did, and the
+    // settling water has a pressure
+    for line in lines.lines() {
+        for key in [
+            "\"density_iterations\":",
+            "\"divergence_iterations\":",
+            "\"substeps\":",
+        ] {
+            assert!(line.contains(key), "{key} missing: {line}");
+        }
+    }
+    let last = lines.lines().last().unwrap();
+    let at = last.find("\"max_pressure\":").unwrap() + "\"max_pressure\":".len();
+    let max_pressure: f64 = last[at..].split(',').next().unwrap().parse().unwrap();
+    assert!(max_pressure > 0.0, "{last}");
     assert!(dir.join("ply/frame_000004.ply").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

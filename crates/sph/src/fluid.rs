@@ -658,7 +658,10 @@ impl Fluid {
             .write_buffer(&self.buffers.params, first as u64 * SLOT, &bytes);
         let timed = self.timer.as_ref().is_some_and(|t| t.can_time());
         if self.dfsph.is_some() {
-            encoder.clear_buffer(&self.buffers.solver, 0, Some(32));
+            // the frame's statistics restart; the control blocks are reset
+            // by each solve's warm start
+            let frame_stats = size_of::<crate::gpu_types::GpuFrameStats>() as u64;
+            encoder.clear_buffer(&self.buffers.solver, 0, Some(frame_stats));
         }
         for s in 0..count {
             let offset = ((first + s) as u64 * SLOT) as u32;
@@ -730,10 +733,10 @@ impl Fluid {
 
     /// hash → sort → ranges → reorder → neighbours → density (ρ, α) →
     /// divergence solve → viscosity (non-pressure forces) → density solve →
-    /// integrate. Each solve is one compute pass: its warm start, then
-    /// `max_iterations` × (error, check, update), the error and update
+    /// integrate. Each solve is one compute pass: its warm start, then the
+    /// recorded number of (error, check, update), the error and update
     /// dispatched indirectly with counts the check sets to zero once the
-    /// error is met.
+    /// error is met, and a last error and check.
     fn encode_dfsph_substep(
         &self,
         encoder: &mut wgpu::CommandEncoder,
