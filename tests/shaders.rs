@@ -140,7 +140,8 @@ fn sim_params_layout_matches_wgsl() {
         warm_density,
         warm_divergence,
         max_iterations,
-        max_iterations_density
+        max_iterations_density,
+        wall_union
     );
 }
 

@@ -32,8 +32,8 @@ struct SimParams {
     warm_divergence: f32,
     max_iterations: u32,    // DFSPH: the divergence solve runs at most this many
     max_iterations_density: u32, // and the density solve this many
+    wall_union: u32,        // 1: walls combine as a union (DFSPH), 0: as a sum (WCSPH)
     _pad0: u32,
-    _pad1: u32,
 }
 
 struct Collider {
@@ -237,11 +237,16 @@ fn collider_surface(c: Collider, p: vec3<f32>) -> Surface {
 
 // Density from the container walls and solid colliders, each treated
 // locally as a plane of rest fluid (a mirrored half-space), in units of rest
-// density. Walls combine as a union, 1 - prod(1 - phi_k), rather than a sum:
-// a sum counts the kernel volume beyond two walls twice, and overfilled the
-// box's edges by 9 % and its corners by 17 % on a rest lattice (union: 6 %
-// and 7 %; the 4 % at a flat wall is the lattice against the continuum).
+// density. DFSPH combines the walls as a union, 1 - prod(1 - phi_k): a sum
+// counts the kernel volume beyond two walls twice, and overfilled the box's
+// edges by 9.5 % and its corners by 17 % on a rest lattice (union: 6 % and
+// 7 %; the 4 % at a flat wall is the lattice against the continuum). WCSPH
+// keeps the seed's sum: with the union its resting column's pairs nearer
+// than 0.7 s doubled (49 -> 102 of 2 000 on OpenGL), past its clumping test.
 fn wall_density_fraction(p: vec3<f32>) -> f32 {
+    if params.wall_union == 0u {
+        return wall_sum_fraction(p);
+    }
     let h = params.h;
     let lo = (p - params.box_min) / h;
     let hi = (params.box_max - p) / h;
@@ -254,12 +259,47 @@ fn wall_density_fraction(p: vec3<f32>) -> f32 {
     return 1.0 - empty;
 }
 
+// Gradient of the wall volume fraction (points into the walls).
+fn wall_density_gradient(p: vec3<f32>) -> vec3<f32> {
+    if params.wall_union == 0u {
+        return wall_sum_gradient(p);
+    }
+    return wall_terms(p).gradient;
+}
+
+// The seed's sum, sum_k phi_k, and its gradient (WCSPH).
+fn wall_sum_fraction(p: vec3<f32>) -> f32 {
+    let h = params.h;
+    let lo = (p - params.box_min) / h;
+    let hi = (params.box_max - p) / h;
+    var phi = wall_phi(lo.x) + wall_phi(lo.y) + wall_phi(lo.z)
+            + wall_phi(hi.x) + wall_phi(hi.y) + wall_phi(hi.z);
+    for (var c = 0u; c < params.num_colliders; c++) {
+        let s = collider_surface(colliders[c], p);
+        phi += wall_phi(s.dist / h);
+    }
+    return phi;
+}
+
+fn wall_sum_gradient(p: vec3<f32>) -> vec3<f32> {
+    let h = params.h;
+    let lo = (p - params.box_min) / h;
+    let hi = (params.box_max - p) / h;
+    let k = 2.0 / h;
+    var g = k * vec3<f32>(wall_g(hi.x) - wall_g(lo.x), wall_g(hi.y) - wall_g(lo.y), wall_g(hi.z) - wall_g(lo.z));
+    for (var c = 0u; c < params.num_colliders; c++) {
+        let s = collider_surface(colliders[c], p);
+        g -= k * wall_g(s.dist / h) * s.normal;
+    }
+    return g;
+}
+
 // The union's gradient in one pass over the walls: grad phi_k prod_{l != k}
 // (1 - phi_l) = empty * grad phi_k / (1 - phi_k), and phi_k <= 1/2, so the
 // division is safe. `moving` is the same sum dotted with each wall's
 // velocity (the container rests), for the walls' share of D rho / Dt.
 struct WallTerms {
-    gradient: vec3<f32>,  // grad of wall_density_fraction (points into the walls)
+    gradient: vec3<f32>,  // grad of the union (points into the walls)
     moving: f32,          // sum_k v_k . (share of the gradient from wall k)
 }
 
@@ -291,11 +331,6 @@ fn wall_terms(p: vec3<f32>) -> WallTerms {
         moving += dot(col.velocity, g);
     }
     return WallTerms(empty * sum, empty * moving);
-}
-
-// Gradient of the wall volume fraction (points into the walls).
-fn wall_density_gradient(p: vec3<f32>) -> vec3<f32> {
-    return wall_terms(p).gradient;
 }
 
 // Velocity after touching a solid with outward normal n moving at

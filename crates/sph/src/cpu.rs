@@ -512,8 +512,12 @@ pub fn collider_surface(sp: &SimParams, c: &GpuCollider, p: Vec3) -> (f32, Vec3)
     (dist, rot * n_local)
 }
 
-/// `wall_density_fraction`: the walls as a union, 1 − Π(1 − φ_k).
+/// `wall_density_fraction`: the walls as a union, 1 − Π(1 − φ_k) (DFSPH),
+/// or as the seed's sum (WCSPH).
 pub fn wall_density_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
+    if sp.wall_union == 0 {
+        return wall_sum_fraction(sp, colliders, p);
+    }
     let lo = (p - v3(sp.box_min)) / sp.h;
     let hi = (v3(sp.box_max) - p) / sp.h;
     let mut empty: f32 = (0..3)
@@ -523,6 +527,44 @@ pub fn wall_density_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3)
         empty *= 1.0 - kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h);
     }
     1.0 - empty
+}
+
+/// The gradient of [`wall_density_fraction`] (points into the walls).
+pub fn wall_density_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
+    if sp.wall_union == 0 {
+        return wall_sum_gradient(sp, colliders, p);
+    }
+    wall_terms(sp, colliders, p).0
+}
+
+/// `wall_sum_fraction`: the seed's Σ φ_k.
+pub fn wall_sum_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
+    let lo = (p - v3(sp.box_min)) / sp.h;
+    let hi = (v3(sp.box_max) - p) / sp.h;
+    let mut phi: f32 = (0..3)
+        .map(|k| kernel::wall_phi(lo[k]) + kernel::wall_phi(hi[k]))
+        .sum();
+    for c in colliders {
+        phi += kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h);
+    }
+    phi
+}
+
+/// `wall_sum_gradient`: the gradient of [`wall_sum_fraction`].
+pub fn wall_sum_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
+    let lo = (p - v3(sp.box_min)) / sp.h;
+    let hi = (v3(sp.box_max) - p) / sp.h;
+    let k = 2.0 / sp.h;
+    let mut g = k * Vec3::new(
+        kernel::wall_g(hi.x) - kernel::wall_g(lo.x),
+        kernel::wall_g(hi.y) - kernel::wall_g(lo.y),
+        kernel::wall_g(hi.z) - kernel::wall_g(lo.z),
+    );
+    for c in colliders {
+        let (dist, n) = collider_surface(sp, c, p);
+        g -= k * kernel::wall_g(dist / sp.h) * n;
+    }
+    g
 }
 
 /// `wall_terms` in `shaders/sph/common.wgsl`: the union's gradient and its
@@ -551,9 +593,4 @@ pub fn wall_terms(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> (Vec3, 
         moving += v3(c.velocity).dot(g);
     }
     (empty * sum, empty * moving)
-}
-
-/// The gradient of [`wall_density_fraction`] (points into the walls).
-pub fn wall_density_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
-    wall_terms(sp, colliders, p).0
 }

@@ -52,7 +52,9 @@ pub struct SimParams {
     pub warm_divergence: f32,
     pub max_iterations: u32,
     pub max_iterations_density: u32,
-    pub _pad: [u32; 2],
+    /// 1: walls combine as a union (DFSPH), 0: as a sum (WCSPH).
+    pub wall_union: u32,
+    pub _pad: u32,
 }
 
 impl SimParams {
@@ -100,7 +102,8 @@ impl SimParams {
             warm_divergence: WARM_DIVERGENCE,
             max_iterations: p.max_iterations,
             max_iterations_density: p.max_iterations,
-            _pad: [0; 2],
+            wall_union: (p.solver == crate::Solver::Dfsph) as u32,
+            _pad: 0,
         }
     }
 }
