@@ -191,7 +191,7 @@ fn resting_tank_is_incompressible_and_hydrostatic() {
         mp - slope * my,
         expected * height
     );
-    // The target is 2 %; measured +5.9 % (BENCHMARKS.md), so the
+    // The target is 2 %; measured +4.2 % (BENCHMARKS.md), so the
     // test holds the line at 8 % until the bias (the divergence solve's
     // one-sided pressure adds ~5 % of the gradient) is removed.
     assert!(
