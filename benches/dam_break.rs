@@ -13,7 +13,7 @@ use std::time::Instant;
 use onde_sph::cpu::CpuFluid;
 use onde_sph::export::Summary;
 use onde_sph::setup::salva_dam_break;
-use onde_sph::{Fluid, FluidParams, ParticleState, Solver};
+use onde_sph::{Fluid, FluidParams, ParticleState, Solver, SolverStats};
 
 #[derive(Default)]
 struct Row {
@@ -27,10 +27,19 @@ struct Row {
 }
 
 impl Row {
-    fn sample(&mut self, ps: &[ParticleState]) {
-        let s = Summary::of(ps, 0.0, 1000.0);
-        self.mean = self.mean.max(s.mean_density_error);
-        self.max = self.max.max(s.max_density_error);
+    /// One frame's particles and solver statistics; the first frame's
+    /// densities are the input lattice's and are not sampled.
+    fn frame(&mut self, ps: &[ParticleState], stats: Option<SolverStats>) {
+        self.frames += 1;
+        if self.frames > 1 {
+            let s = Summary::of(ps, 0.0, 1000.0);
+            self.mean = self.mean.max(s.mean_density_error);
+            self.max = self.max.max(s.max_density_error);
+        }
+        if let Some(s) = stats {
+            self.iterations[0] += s.iterations[0] as u64;
+            self.iterations[1] += s.iterations[1] as u64;
+        }
     }
     fn print(&self, n: usize, solver: &str, path: &str) {
         let per = |i: u64| i as f64 / self.substeps.max(1) as f64;
@@ -58,15 +67,7 @@ fn gpu_run(params: FluidParams, particles: &[onde_sph::Particle], seconds: f64) 
         fluid.fetch_timings();
         // waits for the frame (and maps its statistics)
         let ps = fluid.read_particles().unwrap();
-        row.frames += 1;
-        if row.frames > 1 {
-            // the first frame's densities are the input lattice's
-            row.sample(&ps);
-        }
-        if let Some(s) = fluid.solver_stats() {
-            row.iterations[0] += s.iterations[0] as u64;
-            row.iterations[1] += s.iterations[1] as u64;
-        }
+        row.frame(&ps, fluid.solver_stats());
     }
     row.wall = start.elapsed().as_secs_f64();
     row.simulated = fluid.time();
@@ -79,14 +80,7 @@ fn cpu_run(params: FluidParams, particles: &[onde_sph::Particle], seconds: f64) 
     let start = Instant::now();
     while fluid.time() < seconds {
         row.substeps += fluid.step(1.0 / 60.0) as u64;
-        row.frames += 1;
-        if row.frames > 1 {
-            row.sample(&fluid.particles());
-        }
-        if let Some(s) = fluid.solver_stats() {
-            row.iterations[0] += s.iterations[0] as u64;
-            row.iterations[1] += s.iterations[1] as u64;
-        }
+        row.frame(&fluid.particles(), fluid.solver_stats());
     }
     row.wall = start.elapsed().as_secs_f64();
     row.simulated = fluid.time();

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Rng, assert_sane, gpu, jitter, serial};
+use common::{Rng, assert_field_matches, assert_sane, gpu, jitter, serial};
 use glam::Vec3;
 use onde_sph::cpu::CpuFluid;
 use onde_sph::export::Summary;
@@ -87,23 +87,8 @@ fn one_substep_matches_cpu_twin_pass_by_pass() {
             cs[1]
         );
     }
-    let a_scale = c
-        .sorted_accel
-        .iter()
-        .map(|a| a.length())
-        .fold(0.0, f32::max);
-    for (i, (ga, ca)) in g.sorted_accel.iter().zip(&c.sorted_accel).enumerate() {
-        let ga = Vec3::new(ga[0], ga[1], ga[2]);
-        assert!((ga - *ca).length() <= 1e-4 * a_scale, "accel {i}");
-    }
-    let v_scale = c.sorted_vel.iter().map(|v| v.length()).fold(0.0, f32::max);
-    for (i, (gv, cv)) in g.sorted_vel.iter().zip(&c.sorted_vel).enumerate() {
-        let gv = Vec3::new(gv[0], gv[1], gv[2]);
-        assert!(
-            (gv - *cv).length() <= 1e-4 * v_scale,
-            "solved velocity {i}: {gv} vs {cv}"
-        );
-    }
+    assert_field_matches("accel", &g.sorted_accel, &c.sorted_accel, 1e-4);
+    let v_scale = assert_field_matches("solved velocity", &g.sorted_vel, &c.sorted_vel, 1e-4);
     let gp = gpu_fluid.read_particles().unwrap();
     for (i, (a, b)) in gp.iter().zip(cpu_fluid.particles()).enumerate() {
         assert!((a.position - b.position).length() < 1e-6, "position {i}");

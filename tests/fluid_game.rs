@@ -8,12 +8,12 @@ use std::path::Path;
 
 use common::gpu;
 use glam::Vec3;
-use onde_engine::fluid_hook::{
-    Controls, GRAVITY_RANGE, SPACING_RANGE, STIFFNESS_RANGE, SUBSTEP_RANGE, SphHook,
-    VISCOSITY_RANGE,
+use onde_engine::fluid::controls::{
+    GRAVITY_RANGE, SPACING_RANGE, STIFFNESS_RANGE, SUBSTEP_RANGE, VISCOSITY_RANGE,
 };
+use onde_engine::fluid::{Controls, SizeOptions, SphHook, build_fluid};
+use onde_engine::headless::{HeadlessOptions, run_headless};
 use onde_engine::level::parse_level;
-use onde_engine::sim::{HeadlessOptions, SizeOptions, build_fluid, run_headless};
 use onde_engine::{FluidHook, InteractionState, Level, Scene, available_levels, load_level};
 use onde_sph::export::{Summary, read_ply};
 use onde_sph::{Fluid, ParticleState, Pointer};
@@ -381,9 +381,7 @@ fn offscreen_render_shows_the_fluid_where_it_is() {
         };
         let mut game = Game::new(level, path, Box::new(SphHook::new(controls)));
         let mut renderer = Renderer::new(&g.device, &g.queue, OFFSCREEN_FORMAT);
-        game.hook.init(&g.device, &g.queue, &renderer);
-        renderer.show_fluid_blocks = !game.hook.draws_fluid();
-        game.level_loaded(&g.device, &g.queue);
+        game.attach(&g.device, &g.queue, &mut renderer);
         // two frames: the surface textures follow the size of the first
         let img = render_game(&g.device, &g.queue, &mut renderer, &mut game, 2, size).unwrap();
         let p = game.camera.world_to_screen(centre, size.0, size.1).unwrap();
@@ -410,8 +408,7 @@ fn render_pass_time_exists_exactly_with_timestamp_queries() {
         Box::new(SphHook::default()),
     );
     let mut renderer = Renderer::new(&g.device, &g.queue, OFFSCREEN_FORMAT);
-    game.hook.init(&g.device, &g.queue, &renderer);
-    game.level_loaded(&g.device, &g.queue);
+    game.attach(&g.device, &g.queue, &mut renderer);
     for _ in 0..3 {
         render_game(&g.device, &g.queue, &mut renderer, &mut game, 1, (128, 64)).unwrap();
         g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();

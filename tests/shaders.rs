@@ -3,8 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
+use onde_engine::fluid::spheres::FluidStyle;
+use onde_engine::fluid::surface::FluidView;
+use onde_engine::render::shaders as render_shaders;
+use onde_engine::render::{CameraUniform, ObjectUniform};
 use onde_sph::gpu_types::{GpuCollider, SimParams, SortParams};
-use onde_sph::shaders;
+use onde_sph::shaders::{self, Kernel};
 
 fn validate(label: &str, source: &str) -> naga::Module {
     let module = naga::front::wgsl::parse_str(source)
@@ -29,17 +33,27 @@ fn wgsl_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// Kernels compile with their prelude; shared files and render shaders
-/// stand alone. A file nobody knows about still has to validate.
+/// Every shader file in one of the two registries (compute kernels and
+/// render shaders), and every prelude.
+fn registered() -> (Vec<Kernel>, Vec<(&'static str, &'static str)>) {
+    let files = shaders::ALL.iter().chain(render_shaders::ALL).copied();
+    let preludes = shaders::PRELUDES.iter().chain(render_shaders::PRELUDES);
+    (files.collect(), preludes.copied().collect())
+}
+
+/// Shaders compile with their prelude, shared files stand alone as the
+/// prelude they belong to, and every file under `shaders/` is in a registry:
+/// a file nobody loads is an error.
 #[test]
 fn every_wgsl_file_validates() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
     let mut files = Vec::new();
     wgsl_files(&root, &mut files);
-    assert!(
-        files.len() >= shaders::ALL.len() + 2,
-        "found only {} shaders",
-        files.len()
+    let (registry, preludes) = registered();
+    assert_eq!(
+        files.len(),
+        registry.len() + preludes.len(),
+        "files under shaders/ and registered shaders and preludes differ"
     );
     for path in files {
         let rel = path
@@ -48,27 +62,31 @@ fn every_wgsl_file_validates() {
             .to_string_lossy()
             .replace('\\', "/");
         let text = std::fs::read_to_string(&path).unwrap();
-        match shaders::ALL.iter().find(|k| k.file == rel) {
-            Some(k) => {
-                assert_eq!(k.source, text, "{rel}: embedded source is stale");
-                let module = validate(k.label, &k.composed());
+        if let Some(k) = registry.iter().find(|k| k.file == rel) {
+            assert_eq!(k.source, text, "{rel}: embedded source is stale");
+            let module = validate(k.label, &k.composed());
+            let expected = k.label.replace("::", "/") + ".wgsl";
+            assert_eq!(expected, rel, "pipeline label and file name differ");
+            let stages: Vec<naga::ShaderStage> =
+                module.entry_points.iter().map(|e| e.stage).collect();
+            if rel.starts_with("render/") {
+                assert!(
+                    stages.contains(&naga::ShaderStage::Fragment),
+                    "{rel}: no fragment entry point"
+                );
+            } else {
                 assert!(
                     module.entry_points.iter().any(|e| e.name == "main"),
                     "{rel}: no `main` entry point"
                 );
-                let expected = k.label.replace("::", "/") + ".wgsl";
-                assert_eq!(expected, rel, "pipeline label and file name differ");
             }
-            None => match shaders::PRELUDES.iter().find(|(f, _)| *f == rel) {
-                // a shared file stands alone as the prelude it belongs to
-                Some((_, prelude)) => {
-                    assert!(prelude.ends_with(&text), "{rel}: embedded prelude is stale");
-                    validate(&rel, prelude);
-                }
-                None => {
-                    validate(&rel, &text);
-                }
-            },
+        } else {
+            let (_, prelude) = preludes
+                .iter()
+                .find(|(f, _)| *f == rel)
+                .unwrap_or_else(|| panic!("{rel} is in no registry"));
+            assert!(prelude.ends_with(&text), "{rel}: embedded prelude is stale");
+            validate(&rel, prelude);
         }
     }
 }
@@ -166,5 +184,82 @@ fn sort_params_layout_matches_wgsl() {
     assert_eq!(
         offset(&f, "num_tiles"),
         std::mem::offset_of!(SortParams, num_tiles)
+    );
+}
+
+/// Offsets of every field of a `#[repr(C)]` mirror against naga's layout of
+/// the WGSL struct of the same shape.
+macro_rules! same_layout {
+    ($source:expr, $wgsl:literal, $rust:ty, [$($field:ident),*]) => {{
+        let (size, f) = struct_layout($source, $wgsl);
+        assert_eq!(size as usize, size_of::<$rust>(), "{} size", $wgsl);
+        $(
+            assert_eq!(
+                offset(&f, stringify!($field)),
+                std::mem::offset_of!($rust, $field),
+                "{}.{}", $wgsl, stringify!($field)
+            );
+        )*
+        assert_eq!(f.len(), [$(stringify!($field)),*].len(), "{} field count", $wgsl);
+    }};
+}
+
+#[test]
+fn camera_uniform_layout_matches_wgsl() {
+    same_layout!(
+        render_shaders::COMMON,
+        "Camera",
+        CameraUniform,
+        [
+            view,
+            proj,
+            view_proj,
+            inv_view_proj,
+            position,
+            viewport,
+            sun_dir,
+            sun_color
+        ]
+    );
+}
+
+#[test]
+fn object_uniform_layout_matches_wgsl() {
+    same_layout!(
+        render_shaders::OBJECT_COMMON,
+        "Object",
+        ObjectUniform,
+        [model, normal, color, params]
+    );
+}
+
+#[test]
+fn fluid_view_layout_matches_wgsl() {
+    same_layout!(
+        render_shaders::FLUID_COMMON,
+        "FluidView",
+        FluidView,
+        [
+            view,
+            proj,
+            inv_proj,
+            viewport,
+            radius,
+            mode,
+            rest_density,
+            blur_scale,
+            blur_dir,
+            _pad
+        ]
+    );
+}
+
+#[test]
+fn fluid_style_layout_matches_wgsl() {
+    same_layout!(
+        &render_shaders::PARTICLES.composed(),
+        "FluidStyle",
+        FluidStyle,
+        [radius, mode, speed_scale, rest_density]
     );
 }

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Rng, assert_sane, gpu, jitter};
+use common::{Rng, assert_field_matches, assert_sane, gpu, jitter};
 use glam::Vec3;
 use onde_sph::cpu::{self, CpuFluid};
 use onde_sph::setup::fill_box;
@@ -97,18 +97,7 @@ fn one_step_matches_cpu_twin_stage_by_stage() {
             "pressure {i}"
         );
     }
-    let scale = c
-        .sorted_accel
-        .iter()
-        .map(|a| a.length())
-        .fold(0.0, f32::max);
-    for (i, (ga, ca)) in g.sorted_accel.iter().zip(&c.sorted_accel).enumerate() {
-        let ga = Vec3::new(ga[0], ga[1], ga[2]);
-        assert!(
-            (ga - *ca).length() <= 1e-4 * scale,
-            "accel {i}: {ga} vs {ca}"
-        );
-    }
+    assert_field_matches("accel", &g.sorted_accel, &c.sorted_accel, 1e-4);
     let gp = gpu_fluid.read_particles().unwrap();
     for (i, (a, b)) in gp.iter().zip(cpu_fluid.particles()).enumerate() {
         assert!((a.position - b.position).length() < 1e-6, "position {i}");

@@ -4,40 +4,10 @@
 // glint, colour absorbed with thickness) and written with its depth, so
 // entities and fluid occlude each other.
 
-struct Camera {
-    view: mat4x4<f32>,
-    proj: mat4x4<f32>,
-    view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    position: vec4<f32>,
-    viewport: vec4<f32>,
-    sun_dir: vec4<f32>,
-    sun_color: vec4<f32>,
-}
-
-struct FluidView {
-    view: mat4x4<f32>,
-    proj: mat4x4<f32>,
-    inv_proj: mat4x4<f32>,
-    viewport: vec4<f32>,
-    radius: f32,
-    mode: u32,
-    rest_density: f32,
-    blur_scale: f32,
-    blur_dir: vec2<f32>,
-    _pad: vec2<f32>,
-}
-
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(1) @binding(0) var<uniform> fv: FluidView;
 @group(1) @binding(1) var surface: texture_2d<f32>;    // blurred distance (two halves), attribute
 @group(1) @binding(2) var thickness: texture_2d<f32>;
-
-@vertex
-fn vs_main(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4<f32> {
-    let xy = vec2<f32>(f32((vi << 1u) & 2u), f32(vi & 2u));
-    return vec4<f32>(xy * 2.0 - 1.0, 0.0, 1.0);
-}
 
 // view-space point at texel p with view distance d
 fn view_point(p: vec2<i32>, d: f32, size: vec2<f32>) -> vec3<f32> {
@@ -49,8 +19,7 @@ fn view_point(p: vec2<i32>, d: f32, size: vec2<f32>) -> vec3<f32> {
 
 fn sample_point(p: vec2<i32>, size: vec2<i32>, fallback: vec3<f32>) -> vec3<f32> {
     let q = clamp(p, vec2<i32>(0), size - 1);
-    let t = textureLoad(surface, q, 0);
-    let d = t.x + t.y;
+    let d = decode_surface(textureLoad(surface, q, 0)).x;
     if d <= 0.0 {
         return fallback;
     }
@@ -81,8 +50,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
     // the fluid textures may lag a resize by a frame: sample by uv
     let uv = frag.xy * camera.viewport.zw;
     let p = vec2<i32>(uv * vec2<f32>(tex_size));
-    let texel = textureLoad(surface, p, 0);
-    let s = vec2<f32>(texel.x + texel.y, texel.z); // distance, attribute
+    let s = decode_surface(textureLoad(surface, p, 0)); // distance, attribute
     if s.x <= 0.0 {
         discard;
     }

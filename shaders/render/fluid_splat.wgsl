@@ -3,19 +3,6 @@
 // view distance and a shading attribute (speed or density error) per pixel;
 // `fs_thickness` adds up how much water each pixel looks through.
 
-struct FluidView {
-    view: mat4x4<f32>,
-    proj: mat4x4<f32>,
-    inv_proj: mat4x4<f32>,
-    viewport: vec4<f32>,    // width, height, 1/width, 1/height (px)
-    radius: f32,            // particle radius (m)
-    mode: u32,              // 0 = speed, 1 = density, 2 = water, 3 = pressure
-    rest_density: f32,
-    blur_scale: f32,        // blur radius in particle radii
-    blur_dir: vec2<f32>,    // (1, 0) or (0, 1) in the blur passes
-    _pad: vec2<f32>,
-}
-
 @group(0) @binding(0) var<uniform> fv: FluidView;
 
 struct SplatOut {
@@ -66,17 +53,9 @@ fn splat(vi: u32, position: vec4<f32>, velocity: vec4<f32>, radius: f32) -> Spla
 }
 
 struct DepthOut {
-    // view distance (m) split in two halves (see encode_distance), attribute
+    // view distance (m) (see encode_surface in render/fluid_common.wgsl), attribute
     @location(0) value: vec4<f32>,
     @builtin(frag_depth) depth: f32,
-}
-
-// Rgba16Float renders on every adapter (32-bit float targets do not on
-// OpenGL): the distance is stored as its half-float value plus the rest,
-// which keeps about 20 bits of precision.
-fn encode_distance(d: f32) -> vec2<f32> {
-    let hi = unpack2x16float(pack2x16float(vec2<f32>(d, 0.0))).x;
-    return vec2<f32>(hi, d - hi);
 }
 
 @fragment
@@ -88,7 +67,7 @@ fn fs_depth(in: SplatOut) -> DepthOut {
     let surface = in.center_view + vec3<f32>(0.0, 0.0, sqrt(1.0 - d2) * fv.radius);
     let clip = fv.proj * vec4<f32>(surface, 1.0);
     var out: DepthOut;
-    out.value = vec4<f32>(encode_distance(-surface.z), in.shade, 0.0);
+    out.value = encode_surface(-surface.z, in.shade);
     out.depth = clip.z / clip.w;
     return out;
 }

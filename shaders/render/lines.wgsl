@@ -1,16 +1,5 @@
 // render::lines — coloured line segments (the container's wireframe).
 
-struct Camera {
-    view: mat4x4<f32>,
-    proj: mat4x4<f32>,
-    view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    position: vec4<f32>,
-    viewport: vec4<f32>,
-    sun_dir: vec4<f32>,
-    sun_color: vec4<f32>,
-}
-
 @group(0) @binding(0) var<uniform> camera: Camera;
 
 struct VertexIn {

@@ -2,39 +2,8 @@
 // Blinn-Phong specular, distance fog; a highlighted entity is brighter with
 // a rim. Output is linear; the sRGB target encodes it.
 
-struct Camera {
-    view: mat4x4<f32>,
-    proj: mat4x4<f32>,
-    view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    // xyz: eye (m), w: time (s)
-    position: vec4<f32>,
-    // width, height, 1/width, 1/height (px)
-    viewport: vec4<f32>,
-    // xyz: unit vector towards the sun, w: fog density (1/m)
-    sun_dir: vec4<f32>,
-    // rgb: sun radiance, w: ambient strength
-    sun_color: vec4<f32>,
-}
-
-struct Object {
-    model: mat4x4<f32>,
-    // inverse transpose of the model matrix
-    normal: mat4x4<f32>,
-    // rgb: linear albedo, a: 1 when highlighted
-    color: vec4<f32>,
-    // x: specular strength, y: shininess, z: checker cell size (m, 0 = none)
-    params: vec4<f32>,
-}
-
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(1) @binding(0) var<uniform> object: Object;
-
-struct VertexIn {
-    @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) expand: vec3<f32>,
-}
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,

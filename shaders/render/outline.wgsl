@@ -1,32 +1,8 @@
 // render::outline — the highlighted entity's silhouette: its mesh grown by a
 // few pixels along each vertex's `expand` direction, back faces only.
 
-struct Camera {
-    view: mat4x4<f32>,
-    proj: mat4x4<f32>,
-    view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    position: vec4<f32>,
-    viewport: vec4<f32>,
-    sun_dir: vec4<f32>,
-    sun_color: vec4<f32>,
-}
-
-struct Object {
-    model: mat4x4<f32>,
-    normal: mat4x4<f32>,
-    color: vec4<f32>,
-    params: vec4<f32>,
-}
-
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(1) @binding(0) var<uniform> object: Object;
-
-struct VertexIn {
-    @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) expand: vec3<f32>,
-}
 
 // outline width in pixels
 const WIDTH_PX: f32 = 3.0;

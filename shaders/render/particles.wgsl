@@ -3,18 +3,6 @@
 // sphere's depth written per fragment so entities and particles occlude
 // each other correctly.
 
-// the engine's camera uniform (same as render/mesh.wgsl)
-struct Camera {
-    view: mat4x4<f32>,
-    proj: mat4x4<f32>,
-    view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    position: vec4<f32>,    // xyz: eye (m), w: time (s)
-    viewport: vec4<f32>,
-    sun_dir: vec4<f32>,     // xyz: towards the sun, w: fog density (1/m)
-    sun_color: vec4<f32>,   // rgb: sun radiance, w: ambient strength
-}
-
 struct FluidStyle {
     radius: f32,            // drawn radius (m)
     mode: u32,              // 0 = speed, 1 = density, 2 = water, 3 = pressure

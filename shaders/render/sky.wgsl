@@ -1,17 +1,6 @@
 // render::sky — a full-screen triangle behind everything: zenith-to-horizon
 // gradient, a sun disc with a glow, a hazy ground colour below the horizon.
 
-struct Camera {
-    view: mat4x4<f32>,
-    proj: mat4x4<f32>,
-    view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    position: vec4<f32>,
-    viewport: vec4<f32>,
-    sun_dir: vec4<f32>,
-    sun_color: vec4<f32>,
-}
-
 @group(0) @binding(0) var<uniform> camera: Camera;
 
 struct VertexOut {
@@ -21,8 +10,7 @@ struct VertexOut {
 
 @vertex
 fn vs_main(@builtin(vertex_index) i: u32) -> VertexOut {
-    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
-    let ndc = uv * 2.0 - 1.0;
+    let ndc = fullscreen_ndc(i);
     var out: VertexOut;
     out.clip = vec4<f32>(ndc, 1.0, 1.0);
     out.ndc = ndc;

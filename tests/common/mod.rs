@@ -66,3 +66,18 @@ pub fn assert_sane(params: &FluidParams, ps: &[ParticleState]) {
         );
     }
 }
+
+/// Every GPU vector (xyz of a `vec4`) within `rel` times the largest of the
+/// CPU twin's: one scale for the whole field. Returns that scale.
+pub fn assert_field_matches(what: &str, gpu: &[[f32; 4]], cpu: &[Vec3], rel: f32) -> f32 {
+    assert_eq!(gpu.len(), cpu.len(), "{what}: lengths");
+    let scale = cpu.iter().map(|v| v.length()).fold(0.0, f32::max);
+    for (i, (g, c)) in gpu.iter().zip(cpu).enumerate() {
+        let g = Vec3::new(g[0], g[1], g[2]);
+        assert!(
+            (g - *c).length() <= rel * scale,
+            "{what} {i}: GPU {g} vs CPU {c} (scale {scale})"
+        );
+    }
+    scale
+}

@@ -11,9 +11,8 @@ use std::process::ExitCode;
 
 use anyhow::Context as _;
 use clap::Parser;
-use onde_engine::fluid_hook::{Controls, SphHook};
-use onde_engine::fluid_render::ColorMode;
-use onde_engine::sim::{HeadlessOptions, SizeOptions, build_fluid, run_headless};
+use onde_engine::fluid::{ColorMode, Controls, SizeOptions, SphHook, build_fluid};
+use onde_engine::headless::{HeadlessOptions, run_headless};
 use onde_engine::{AppOptions, DEFAULT_LEVEL, Scene, load_level, resolve_level};
 
 #[derive(Parser, Debug)]

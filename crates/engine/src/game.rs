@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::camera::Camera;
-use crate::hook::{FluidHook, InteractionState};
+use crate::hook::{FluidHook, FrameInput, InteractionState};
 use crate::level::{Level, LevelError, load_level};
 use crate::render::Renderer;
 use crate::scene::Scene;
@@ -22,7 +22,7 @@ pub struct Game {
 }
 
 impl Game {
-    /// A game on `level`; call [`Game::level_loaded`] once a device exists.
+    /// A game on `level`; call [`Game::attach`] once a device exists.
     pub fn new(level: Level, level_path: PathBuf, hook: Box<dyn FluidHook>) -> Self {
         Self {
             scene: Scene::from_level(&level),
@@ -33,6 +33,15 @@ impl Game {
             hook,
             hook_error: None,
         }
+    }
+
+    /// Starts the game on a device: the hook builds its pipelines for
+    /// `renderer` (which stops outlining the fluid blocks if the hook draws
+    /// the fluid), then loads the current level.
+    pub fn attach(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, renderer: &mut Renderer) {
+        self.hook.init(device, queue, renderer);
+        renderer.show_fluid_blocks = !self.hook.draws_fluid();
+        self.level_loaded(device, queue);
     }
 
     /// Tells the hook the current level is loaded.
@@ -79,24 +88,29 @@ impl Game {
     }
 
     /// Once a frame before rendering: entity velocities from this frame's
-    /// moves, then the hook's step.
+    /// moves, then the hook's step. `size` is the target the frame will be
+    /// drawn into by `renderer`.
     pub fn update(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
+        renderer: &Renderer,
+        size: (u32, u32),
         dt: f32,
     ) {
         self.scene.update_motion(dt);
-        self.hook.update(
+        let frame = FrameInput {
             device,
             queue,
-            encoder,
-            &self.scene,
-            &self.camera,
+            scene: &self.scene,
+            camera: &self.camera,
             dt,
-            &self.interaction,
-        );
+            interaction: &self.interaction,
+            target_size: size,
+            render_gpu_ms: renderer.gpu_ms(),
+        };
+        self.hook.update(encoder, &frame);
     }
 
     /// Draws the scene, and the hook inside the main pass.

@@ -48,6 +48,22 @@ pub struct InteractionState {
     pub dragging: Option<EntityId>,
 }
 
+/// What a hook's [`FluidHook::update`] sees of the frame about to be drawn.
+pub struct FrameInput<'a> {
+    pub device: &'a wgpu::Device,
+    pub queue: &'a wgpu::Queue,
+    pub scene: &'a Scene,
+    pub camera: &'a Camera,
+    /// Real seconds since the last frame.
+    pub dt: f32,
+    pub interaction: &'a InteractionState,
+    /// Size of the target this frame is drawn into (px).
+    pub target_size: (u32, u32),
+    /// GPU milliseconds of a recent main pass, where the adapter has
+    /// timestamp queries.
+    pub render_gpu_ms: Option<f32>,
+}
+
 /// Per-frame simulation and drawing beside the engine (the fluid).
 /// Every method has a no-op default.
 #[allow(unused_variables)]
@@ -70,21 +86,10 @@ pub trait FluidHook {
         Ok(())
     }
 
-    /// Once a frame, before rendering. `scene.colliders()` carries this
-    /// frame's collider motion; work may be recorded into `encoder`, which
-    /// is submitted with the frame.
-    #[allow(clippy::too_many_arguments)]
-    fn update(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        scene: &Scene,
-        camera: &Camera,
-        dt: f32,
-        interaction: &InteractionState,
-    ) {
-    }
+    /// Once a frame, before rendering. `frame.scene.colliders()` carries
+    /// this frame's collider motion; work may be recorded into `encoder`,
+    /// which is submitted with the frame.
+    fn update(&mut self, encoder: &mut wgpu::CommandEncoder, frame: &FrameInput) {}
 
     /// Inside the main pass, after the entities (MSAA, depth-tested).
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}

@@ -4,15 +4,14 @@
 //!
 //! The fluid plugs in through [`hook::FluidHook`]: it is told when a level
 //! loads, steps once a frame with the scene's colliders, and draws inside
-//! the main render pass.
+//! the main render pass. Onde's own fluid is [`fluid::SphHook`]; headless
+//! runs are in [`headless`].
 
 pub mod app;
 pub mod camera;
-pub mod fluid_hook;
-mod fluid_panel;
-pub mod fluid_render;
-pub mod fluid_surface;
+pub mod fluid;
 pub mod game;
+pub mod headless;
 pub mod hook;
 pub mod input;
 pub mod level;
@@ -20,7 +19,6 @@ pub mod offscreen;
 pub mod picking;
 pub mod render;
 pub mod scene;
-pub mod sim;
 pub mod ui;
 
 /// The image crate the offscreen renderer returns its pixels in.
@@ -29,7 +27,7 @@ pub use image;
 pub use app::{AppOptions, run};
 pub use camera::{Camera, Ray};
 pub use game::Game;
-pub use hook::{FluidHook, InteractionState, Mode, NoFluid};
+pub use hook::{FluidHook, FrameInput, InteractionState, Mode, NoFluid};
 pub use input::InputState;
 pub use level::{
     CameraStart, DEFAULT_LEVEL, EntityDesc, Level, LevelError, MeshKind, available_levels,

@@ -8,6 +8,7 @@ use crate::game::Game;
 use crate::hook::FluidHook;
 use crate::level::load_level;
 use crate::render::Renderer;
+use crate::render::builders::render_texture;
 
 /// Colour format of offscreen targets (sRGB: PNG bytes as they are).
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -26,20 +27,14 @@ impl Offscreen {
     /// that are multiples of 64 need no padding.
     pub fn new(device: &wgpu::Device, size: (u32, u32)) -> Self {
         let size = (size.0.max(1), size.1.max(1));
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("offscreen::colour"),
-            size: wgpu::Extent3d {
-                width: size.0,
-                height: size.1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let texture = render_texture(
+            device,
+            "offscreen::colour",
+            size,
+            OFFSCREEN_FORMAT,
+            1,
+            wgpu::TextureUsages::COPY_SRC,
+        );
         let view = texture.create_view(&wgpu::TextureViewDescriptor {
             label: Some("offscreen::colour view"),
             ..Default::default()
@@ -124,7 +119,7 @@ pub fn render_game(
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("offscreen::frame"),
         });
-        game.update(device, queue, &mut encoder, dt);
+        game.update(device, queue, &mut encoder, renderer, target.size, dt);
         game.render(renderer, &mut encoder, &target.view, target.size);
         if frame + 1 == frames.max(1) {
             target.copy_out(&mut encoder);
@@ -213,9 +208,7 @@ fn offscreen_game(
     }));
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT);
     let mut game = Game::new(level, level_path.to_path_buf(), hook);
-    game.hook.init(&gpu.device, &gpu.queue, &renderer);
-    renderer.show_fluid_blocks = !game.hook.draws_fluid();
-    game.level_loaded(&gpu.device, &gpu.queue);
+    game.attach(&gpu.device, &gpu.queue, &mut renderer);
     if let Some(e) = &game.hook_error {
         anyhow::bail!("fluid: {e}");
     }

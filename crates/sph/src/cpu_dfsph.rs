@@ -6,7 +6,7 @@ use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::cpu::{
-    Grid, constrain, pointer_accel, wall_density_fraction, wall_density_gradient, wall_terms,
+    Grid, constrain, pointer_accel, v3, wall_density_fraction, wall_density_gradient, wall_terms,
 };
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::kernel;
@@ -15,10 +15,6 @@ use crate::kernel;
 pub const FULL_FRACTION: f32 = 0.8;
 /// `MAX_ERROR_FACTOR` in `shaders/dfsph/common.wgsl`.
 pub const MAX_ERROR_FACTOR: f32 = 20.0;
-
-fn v3(a: [f32; 3]) -> Vec3 {
-    Vec3::from_array(a)
-}
 
 /// Neighbour lists in the GPU's layout: counts in [0, N), the k-th
 /// neighbour of slot i at N (1 + k) + i.

@@ -4,22 +4,10 @@
 //! frame's passes are recorded by [`crate::Fluid`]; the CPU twin is
 //! [`crate::cpu_dfsph`].
 
+use crate::bindings;
 use crate::shaders::{self, compute_pipeline, compute_pipeline_with};
-
-/// The passes of one DFSPH sub-step, in order; also the GPU timing labels.
-/// `divergence` and `pressure` are whole solves (warm start and iterations).
-pub const DFSPH_STAGES: [&str; 10] = [
-    "hash",
-    "sort",
-    "ranges",
-    "reorder",
-    "neighbours",
-    "density",
-    "divergence",
-    "viscosity",
-    "pressure",
-    "integrate",
-];
+use crate::solver_stats::{SolverStats, StatsReadback};
+use crate::{FluidParams, Particle};
 
 pub(crate) struct DfsphPipelines {
     pub neighbours: wgpu::ComputePipeline,
@@ -58,3 +46,68 @@ impl DfsphPipelines {
         }
     }
 }
+
+/// The DFSPH path's pipelines, control bind group and statistics.
+pub(crate) struct Dfsph {
+    pub pipelines: DfsphPipelines,
+    /// Group 1 of the control passes: the indirect dispatch arguments.
+    pub ctl_group: wgpu::BindGroup,
+    pub stats: StatsReadback,
+    /// Largest speed the time step is chosen from: the last read-back one.
+    pub v_max: f32,
+    /// Iterations recorded per solve this frame: [divergence, density].
+    pub recorded: [u32; 2],
+}
+
+impl Dfsph {
+    /// `main` is the particle group's layout, `main_pipelines` the layout of
+    /// the passes that bind only it; `args` the indirect arguments.
+    pub fn new(
+        device: &wgpu::Device,
+        main: &wgpu::BindGroupLayout,
+        main_pipelines: &wgpu::PipelineLayout,
+        args: &wgpu::Buffer,
+        params: &FluidParams,
+        particles: &[Particle],
+    ) -> Self {
+        let ctl_layout = bindings::layout(device, "dfsph::ctl", &[bindings::storage(0, false)]);
+        let ctl_group = bindings::group(
+            device,
+            "dfsph::ctl",
+            &ctl_layout,
+            [args.as_entire_binding()],
+        );
+        let ctl_pipelines = bindings::pipeline_layout(device, "dfsph::ctl", &[main, &ctl_layout]);
+        Self {
+            pipelines: DfsphPipelines::new(device, main_pipelines, &ctl_pipelines),
+            ctl_group,
+            stats: StatsReadback::new(device),
+            v_max: particles
+                .iter()
+                .map(|p| p.velocity.length())
+                .fold(0.0, f32::max),
+            recorded: recorded_iterations(None, params),
+        }
+    }
+}
+
+/// Iterations to record per solve, [divergence, density], after a frame
+/// whose solves did `recent` (`None`: no read-back yet, then 16): twice the
+/// most a sub-step needed, at least 4 more, within `min + 1 ..= max`. A
+/// solve that used them all doubles the next frame's. On lavapipe an empty
+/// indirect dispatch still costs ~0.14 ms, so recording `max_iterations`
+/// every sub-step would cost more than the solve; and on OpenGL a
+/// submission holds the context while it runs, and the 600 dispatches of a
+/// first frame at `max` held it past wgpu's 6 s.
+pub(crate) fn recorded_iterations(recent: Option<&SolverStats>, p: &FluidParams) -> [u32; 2] {
+    let (min, max) = (p.min_iterations, p.max_iterations);
+    [0, 1].map(|k| {
+        let wanted = recent.map_or(FIRST_RECORDED, |s| {
+            let n = s.max_iterations[k];
+            (2 * n).max(n + 4)
+        });
+        wanted.clamp((min + 1).min(max), max)
+    })
+}
+
+const FIRST_RECORDED: u32 = 16;

@@ -1,4 +1,4 @@
-//! `#[repr(C)]` mirrors of the WGSL structs; `tests/layout.rs` checks them
+//! `#[repr(C)]` mirrors of the WGSL structs; `tests/shaders.rs` checks them
 //! against naga's layout of the shaders.
 
 use bytemuck::{Pod, Zeroable};

@@ -5,6 +5,7 @@
 //! One step, for each sub-step: hash → sort → ranges → reorder → density →
 //! forces → integrate (see `ARCHITECTURE.md`).
 
+pub mod bindings;
 pub mod cpu;
 pub mod cpu_dfsph;
 pub mod device;
@@ -16,19 +17,22 @@ pub mod gpu_types;
 pub mod kernel;
 mod params;
 mod particle;
+mod readback;
 pub mod setup;
 pub mod shaders;
 pub mod solver_stats;
 pub mod sort;
+mod stage;
 pub mod timing;
+mod validate;
 
-pub use dfsph::DFSPH_STAGES;
 pub use error::FluidError;
-pub use fluid::{
-    DebugState, Fluid, STAGES, StepReport, max_particles, max_particles_for, read_buffer,
-};
+pub use fluid::{DebugState, Fluid, StepReport};
 pub use params::{
     Aabb, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS, Solver, substeps,
 };
 pub use particle::{Collider, ColliderShape, MAX_COLLIDERS, Particle, ParticleState, Pointer};
+pub use readback::read_buffer;
 pub use solver_stats::SolverStats;
+pub use stage::{DFSPH_STAGES, STAGES, Stage};
+pub use validate::{max_particles, max_particles_for};

@@ -2,7 +2,10 @@
 //! file it needs. File name = pipeline label: `sph::density` lives in
 //! `shaders/sph/density.wgsl`.
 
-macro_rules! shader {
+/// The text of a file under the workspace's `shaders/` folder, for any of
+/// its crates (each lies two folders below the workspace root).
+#[macro_export]
+macro_rules! wgsl {
     ($path:literal) => {
         include_str!(concat!(
             env!("CARGO_MANIFEST_DIR"),
@@ -11,6 +14,22 @@ macro_rules! shader {
         ))
     };
 }
+
+/// A [`Kernel`]: the shader file `$file` under `shaders/`, labelled `$label`,
+/// compiled after `$prelude`.
+#[macro_export]
+macro_rules! shader_file {
+    ($label:literal, $file:literal, $prelude:expr) => {
+        $crate::shaders::Kernel {
+            label: $label,
+            file: $file,
+            prelude: $prelude,
+            source: $crate::wgsl!($file),
+        }
+    };
+}
+
+use crate::{shader_file as kernel, wgsl as shader};
 
 pub const SPH_COMMON: &str = shader!("sph/common.wgsl");
 pub const SORT_COMMON: &str = shader!("sort/common.wgsl");
@@ -27,8 +46,10 @@ pub const PRELUDES: &[(&str, &str)] = &[
     ("dfsph/common.wgsl", DFSPH_COMMON),
 ];
 
-/// A compute kernel: its pipeline label, its file under `shaders/`, the
-/// shared prelude it is compiled with, and its own source.
+/// A shader file: its pipeline label, its file under `shaders/`, the shared
+/// prelude it is compiled with, and its own source. The compute kernels are
+/// below; the engine's render shaders use the same type
+/// (`onde_engine::render::shaders`).
 #[derive(Clone, Copy, Debug)]
 pub struct Kernel {
     pub label: &'static str,
@@ -41,17 +62,14 @@ impl Kernel {
     pub fn composed(&self) -> String {
         format!("{}\n{}", self.prelude, self.source)
     }
-}
 
-macro_rules! kernel {
-    ($label:literal, $file:literal, $prelude:expr) => {
-        Kernel {
-            label: $label,
-            file: $file,
-            prelude: $prelude,
-            source: shader!($file),
-        }
-    };
+    /// The composed source as a shader module labelled like its pipeline.
+    pub fn module(&self, device: &wgpu::Device) -> wgpu::ShaderModule {
+        device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(self.label),
+            source: wgpu::ShaderSource::Wgsl(self.composed().into()),
+        })
+    }
 }
 
 pub const HASH: Kernel = kernel!("sph::hash", "sph/hash.wgsl", SPH_COMMON);
@@ -127,10 +145,7 @@ pub(crate) fn compute_pipeline_with(
     kernel: &Kernel,
     constants: &[(&str, f64)],
 ) -> wgpu::ComputePipeline {
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(kernel.label),
-        source: wgpu::ShaderSource::Wgsl(kernel.composed().into()),
-    });
+    let module = kernel.module(device);
     device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
         label: Some(kernel.label),
         layout: Some(layout),

@@ -4,6 +4,7 @@
 //! output offsets, `sort::scatter` writes each pair to its slot. Nothing
 //! depends on the subgroup size or on workgroups waiting for each other.
 
+use crate::bindings::{self, storage};
 use crate::gpu_types::SortParams;
 use crate::shaders::{self, compute_pipeline};
 
@@ -40,58 +41,36 @@ pub struct SortBinding {
     backward: wgpu::BindGroup,
 }
 
-/// A storage buffer seen by compute shaders (the fluid's passes use it too).
-pub(crate) fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
 impl RadixSort {
     /// `capacity` must be at most [`MAX_LEN`] and fit the device's buffers.
     pub fn new(device: &wgpu::Device, capacity: u32) -> Self {
         let capacity = capacity.clamp(1, MAX_LEN);
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("sort"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: true,
-                        min_binding_size: wgpu::BufferSize::new(size_of::<SortParams>() as u64),
-                    },
-                    count: None,
-                },
+        let layout = bindings::layout(
+            device,
+            "sort",
+            &[
+                bindings::uniform(
+                    0,
+                    wgpu::ShaderStages::COMPUTE,
+                    true,
+                    size_of::<SortParams>() as u64,
+                ),
                 storage(1, true),
                 storage(2, true),
                 storage(3, false),
                 storage(4, false),
                 storage(5, false),
             ],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("sort"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let buffer = |label, size: u64, usage| {
+        );
+        let pipeline_layout = bindings::pipeline_layout(device, "sort", &[&layout]);
+        let buffer = |label, size: u64| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
                 size,
-                usage,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             })
         };
-        let scratch = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
         let tiles = capacity.div_ceil(TILE) as u64;
         Self {
             capacity,
@@ -99,14 +78,10 @@ impl RadixSort {
             scan: compute_pipeline(device, &pipeline_layout, &shaders::SORT_SCAN),
             scatter: compute_pipeline(device, &pipeline_layout, &shaders::SORT_SCATTER),
             layout,
-            params: buffer(
-                "sort::params",
-                SLOT * MAX_PASSES as u64,
-                wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            ),
-            counts: buffer("sort::counts", 4 * RADIX as u64 * tiles, scratch),
-            keys_alt: buffer("sort::keys_alt", 4 * capacity as u64, scratch),
-            vals_alt: buffer("sort::vals_alt", 4 * capacity as u64, scratch),
+            params: bindings::uniform_buffer(device, "sort::params", SLOT * MAX_PASSES as u64),
+            counts: buffer("sort::counts", 4 * RADIX as u64 * tiles),
+            keys_alt: buffer("sort::keys_alt", 4 * capacity as u64),
+            vals_alt: buffer("sort::vals_alt", 4 * capacity as u64),
             n: 0,
             passes: 0,
         }
@@ -126,30 +101,15 @@ impl RadixSort {
     ) -> SortBinding {
         let group =
             |label, ki: &wgpu::Buffer, vi: &wgpu::Buffer, ko: &wgpu::Buffer, vo: &wgpu::Buffer| {
-                let entries: Vec<wgpu::BindGroupEntry> = [
-                    wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                        buffer: &self.params,
-                        offset: 0,
-                        size: wgpu::BufferSize::new(size_of::<SortParams>() as u64),
-                    }),
+                let resources = [
+                    bindings::slot(&self.params, size_of::<SortParams>() as u64),
                     ki.as_entire_binding(),
                     vi.as_entire_binding(),
                     ko.as_entire_binding(),
                     vo.as_entire_binding(),
                     self.counts.as_entire_binding(),
-                ]
-                .into_iter()
-                .enumerate()
-                .map(|(i, resource)| wgpu::BindGroupEntry {
-                    binding: i as u32,
-                    resource,
-                })
-                .collect();
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some(label),
-                    layout: &self.layout,
-                    entries: &entries,
-                })
+                ];
+                bindings::group(device, label, &self.layout, resources)
             };
         SortBinding {
             forward: group("sort::forward", keys, vals, &self.keys_alt, &self.vals_alt),

@@ -4,16 +4,17 @@
 
 use std::time::Instant;
 
-use onde_sph::{DFSPH_STAGES, Fluid, FluidError, FluidParams, Pointer, SolverStats, StepReport};
+use onde_sph::{DFSPH_STAGES, Fluid, FluidError, FluidParams, Pointer, StepReport};
 
-use crate::camera::Camera;
-use crate::fluid_render::{ColorMode, FluidRenderer, FluidStyle};
-use crate::fluid_surface::{SurfaceRenderer, SurfaceStyle};
-use crate::hook::{FluidHook, InteractionState, Mode};
+use super::build::build_fluid;
+use super::controls::{Controls, FrameTimes};
+use super::panel::{PanelInput, panel};
+use super::spheres::{FluidStyle, SpheresRenderer};
+use super::surface::{SurfaceRenderer, SurfaceStyle};
+use crate::hook::{FluidHook, FrameInput, InteractionState, Mode};
 use crate::level::Level;
 use crate::render::{FrameContext, Renderer};
 use crate::scene::Scene;
-use crate::sim::{SizeOptions, level_fluid};
 
 /// The longest frame the fluid takes as one: after a stall (a window drag,
 /// a level load) it does not try to catch up.
@@ -22,67 +23,11 @@ const MAX_FRAME_DT: f32 = 0.1;
 /// margin over the 15 a software adapter must hold).
 const TARGET_FRAME_S: f32 = 1.0 / 18.0;
 
-/// What the panel and the pointer can change, with the ranges the panel
-/// allows; every value in range keeps the fluid stable (tests/fluid_game.rs).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Controls {
-    pub color_mode: ColorMode,
-    /// A smooth screen-space water surface; else lit spheres.
-    pub surface: bool,
-    pub paused: bool,
-    /// Radius of the push/pull tube around the pointer ray (m).
-    pub pointer_radius: f32,
-    /// Acceleration at the ray (m/s²).
-    pub pointer_strength: f32,
-    pub size: SizeOptions,
-}
-
-impl Default for Controls {
-    fn default() -> Self {
-        Self {
-            color_mode: ColorMode::Speed,
-            surface: true,
-            paused: false,
-            pointer_radius: 0.15,
-            pointer_strength: 40.0,
-            size: SizeOptions::default(),
-        }
-    }
-}
-
-pub const STIFFNESS_RANGE: std::ops::RangeInclusive<f32> = 50.0..=5000.0;
-pub const VISCOSITY_RANGE: std::ops::RangeInclusive<f32> = 0.0..=20.0;
-pub const SPACING_RANGE: std::ops::RangeInclusive<f32> = 0.025..=0.1;
-pub const SUBSTEP_RANGE: std::ops::RangeInclusive<u32> = 1..=64;
-pub const GRAVITY_RANGE: std::ops::RangeInclusive<f32> = -30.0..=30.0;
-pub const POINTER_RADIUS_RANGE: std::ops::RangeInclusive<f32> = 0.02..=0.6;
-pub const POINTER_STRENGTH_RANGE: std::ops::RangeInclusive<f32> = 0.0..=200.0;
-
-/// Timings of the last frames, for the panel.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct FrameTimes {
-    pub frame_ms: f32,
-    /// CPU time to record the simulation's passes.
-    pub record_ms: f32,
-    /// GPU time of one sub-step, per stage ([`FrameTimes::stage_names`]),
-    /// where timestamps exist.
-    pub stages: Option<[f32; DFSPH_STAGES.len()]>,
-    pub stage_names: &'static [&'static str],
-    /// What the pressure solves of a recent frame did (DFSPH).
-    pub solver: Option<SolverStats>,
-    /// GPU time of the engine's main render pass (entities and water).
-    pub render_gpu_ms: Option<f32>,
-    pub report: StepReport,
-}
-
 pub struct SphHook {
     device: Option<wgpu::Device>,
     queue: Option<wgpu::Queue>,
-    renderer: Option<FluidRenderer>,
+    spheres: Option<SpheresRenderer>,
     surface: Option<SurfaceRenderer>,
-    /// Target size seen by the last `draw` (the surface textures follow it).
-    last_size: std::cell::Cell<(u32, u32)>,
-    render_gpu_ms: std::cell::Cell<Option<f32>>,
     fluid: Option<Fluid>,
     level: Option<Level>,
     colliders: Vec<onde_sph::Collider>,
@@ -111,10 +56,8 @@ impl SphHook {
         Self {
             device: None,
             queue: None,
-            renderer: None,
+            spheres: None,
             surface: None,
-            last_size: std::cell::Cell::new((1280, 720)),
-            render_gpu_ms: std::cell::Cell::new(None),
             fluid: None,
             level: None,
             colliders: Vec::new(),
@@ -143,9 +86,10 @@ impl SphHook {
         if let Some(p) = params {
             level.fluid = p;
         }
+        // particles are placed around the level's colliders as they start,
+        // then meet the colliders where they are now
         let scene = Scene::from_level(&level);
-        let (params, particles) = level_fluid(&level, &scene, self.controls.size);
-        let mut fluid = Fluid::new(device, queue, params, &particles)?;
+        let mut fluid = build_fluid(device, queue, &level, &scene, self.controls.size)?;
         fluid.set_colliders(&self.colliders)?;
         self.fluid = Some(fluid);
         Ok(())
@@ -205,7 +149,6 @@ impl SphHook {
             a
         });
         self.times.solver = fluid.solver_stats();
-        self.times.render_gpu_ms = self.render_gpu_ms.get();
         self.colliders = scene.colliders();
         if let Err(e) = fluid.set_colliders(&self.colliders) {
             self.error = Some(e.to_string());
@@ -262,11 +205,10 @@ impl FluidHook for SphHook {
     fn init(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, renderer: &Renderer) {
         self.device = Some(device.clone());
         self.queue = Some(queue.clone());
-        self.renderer = Some(FluidRenderer::new(
+        self.spheres = Some(SpheresRenderer::new(
             device,
             renderer.camera_layout(),
             renderer.color_format(),
-            renderer.depth_format(),
             renderer.sample_count(),
         ));
         self.surface = Some(SurfaceRenderer::new(
@@ -294,18 +236,10 @@ impl FluidHook for SphHook {
         Ok(())
     }
 
-    fn update(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        scene: &Scene,
-        camera: &Camera,
-        dt: f32,
-        interaction: &InteractionState,
-    ) {
-        self.times.frame_ms = dt * 1e3;
-        self.step(encoder, scene, dt, interaction);
+    fn update(&mut self, encoder: &mut wgpu::CommandEncoder, frame: &FrameInput) {
+        self.times.frame_ms = frame.dt * 1e3;
+        self.times.render_gpu_ms = frame.render_gpu_ms;
+        self.step(encoder, frame.scene, frame.dt, frame.interaction);
         if !self.controls.surface {
             return;
         }
@@ -314,11 +248,11 @@ impl FluidHook for SphHook {
         };
         let p = fluid.params();
         surface.prepare(
-            device,
-            queue,
+            frame.device,
+            frame.queue,
             encoder,
-            camera,
-            self.last_size.get(),
+            frame.camera,
+            frame.target_size,
             SurfaceStyle {
                 radius: 0.8 * p.particle_spacing,
                 mode: self.controls.color_mode as u32,
@@ -333,8 +267,6 @@ impl FluidHook for SphHook {
     }
 
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
-        self.last_size.set(ctx.size);
-        self.render_gpu_ms.set(ctx.render_gpu_ms);
         if self.fluid.is_none() {
             return;
         }
@@ -344,7 +276,7 @@ impl FluidHook for SphHook {
             surface.draw(pass, ctx.camera_bind_group);
             return;
         }
-        let (Some(fluid), Some(renderer), Some(queue)) = (&self.fluid, &self.renderer, &self.queue)
+        let (Some(fluid), Some(renderer), Some(queue)) = (&self.fluid, &self.spheres, &self.queue)
         else {
             return;
         };
@@ -368,7 +300,21 @@ impl FluidHook for SphHook {
     }
 
     fn ui(&mut self, ctx: &egui::Context) {
-        crate::fluid_panel::panel(ctx, self);
+        let input = PanelInput {
+            level: self.level.as_ref().map_or("", |l| l.name.as_str()),
+            error: self.error.as_deref(),
+            fluid: self.fluid.as_ref(),
+            times: &self.times,
+        };
+        let asked = panel(ctx, &input, &mut self.controls);
+        if asked.edited.is_some() {
+            self.edited = asked.edited;
+        }
+        self.step_once |= asked.step;
+        self.reset |= asked.reset;
+        if asked.level.is_some() {
+            self.level_request = asked.level;
+        }
     }
 
     fn draws_fluid(&self) -> bool {
@@ -389,24 +335,5 @@ impl FluidHook for SphHook {
             r.substep_dt * 1e3,
             f.time()
         ))
-    }
-}
-
-/// What the panel reads and writes, kept apart from egui for clarity.
-impl SphHook {
-    pub(crate) fn edit(&mut self, params: FluidParams) {
-        self.edited = Some(params);
-    }
-    pub(crate) fn request_step(&mut self) {
-        self.step_once = true;
-    }
-    pub(crate) fn request_reset(&mut self) {
-        self.reset = true;
-    }
-    pub(crate) fn request_level(&mut self, path: std::path::PathBuf) {
-        self.level_request = Some(path);
-    }
-    pub(crate) fn level_name(&self) -> Option<&str> {
-        self.level.as_ref().map(|l| l.name.as_str())
     }
 }

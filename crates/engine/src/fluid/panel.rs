@@ -2,49 +2,86 @@
 //! pause / step / reset, colour mode, pointer, level selector. Every slider
 //! is bounded to values that keep the simulation stable.
 
-use crate::fluid_hook::{
-    GRAVITY_RANGE, POINTER_RADIUS_RANGE, POINTER_STRENGTH_RANGE, SPACING_RANGE, STIFFNESS_RANGE,
-    SUBSTEP_RANGE, SphHook, VISCOSITY_RANGE,
+use std::path::PathBuf;
+
+use onde_sph::{Fluid, FluidParams, Solver};
+
+use super::color::ColorMode;
+use super::controls::{
+    Controls, FrameTimes, GRAVITY_RANGE, POINTER_RADIUS_RANGE, POINTER_STRENGTH_RANGE,
+    SPACING_RANGE, STIFFNESS_RANGE, SUBSTEP_RANGE, VISCOSITY_RANGE,
 };
-use crate::fluid_render::ColorMode;
-use onde_sph::Solver;
 
 /// Tolerances the panel offers (fractions of ρ0): 0.01 % to 2 %.
 const TOLERANCE_RANGE: std::ops::RangeInclusive<f32> = 1e-4..=2e-2;
 const ITERATION_RANGE: std::ops::RangeInclusive<u32> = 1..=200;
 
-pub fn panel(ctx: &egui::Context, hook: &mut SphHook) {
+/// What the panel shows.
+pub(crate) struct PanelInput<'a> {
+    /// The running level's name.
+    pub level: &'a str,
+    pub error: Option<&'a str>,
+    pub fluid: Option<&'a Fluid>,
+    pub times: &'a FrameTimes,
+}
+
+/// What the player asked for this frame, besides the controls it edits in
+/// place.
+#[derive(Debug, Default)]
+pub(crate) struct PanelRequests {
+    /// New parameters, applied at the next step.
+    pub edited: Option<FluidParams>,
+    /// One step while paused.
+    pub step: bool,
+    /// Rebuild the fluid from the level.
+    pub reset: bool,
+    /// Switch to this level file.
+    pub level: Option<PathBuf>,
+}
+
+/// Draws the panel; returns what the player asked for.
+pub(crate) fn panel(
+    ctx: &egui::Context,
+    input: &PanelInput,
+    controls: &mut Controls,
+) -> PanelRequests {
+    let mut asked = PanelRequests::default();
     egui::Window::new("Fluid")
         .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-8.0, 8.0))
         .default_width(260.0)
         .resizable(false)
         .collapsible(true)
         .default_open(false)
-        .show(ctx, |ui| contents(ui, hook));
+        .show(ctx, |ui| contents(ui, input, controls, &mut asked));
+    asked
 }
 
-fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
-    let current = hook.level_name().unwrap_or("").to_string();
+fn contents(
+    ui: &mut egui::Ui,
+    input: &PanelInput,
+    controls: &mut Controls,
+    asked: &mut PanelRequests,
+) {
     egui::ComboBox::from_label("level")
-        .selected_text(current)
+        .selected_text(input.level)
         .show_ui(ui, |ui| {
             for (name, path) in crate::level::available_levels() {
                 if ui.selectable_label(false, name).clicked() {
-                    hook.request_level(path);
+                    asked.level = Some(path);
                 }
             }
         });
-    if let Some(e) = &hook.error {
+    if let Some(e) = input.error {
         ui.colored_label(egui::Color32::from_rgb(255, 110, 100), e);
     }
-    let Some(fluid) = hook.fluid() else {
+    let Some(fluid) = input.fluid else {
         ui.label("no fluid in this level");
         return;
     };
     let mut params = *fluid.params();
     let count = fluid.len();
     let derived = *fluid.derived();
-    let t = hook.times;
+    let t = input.times;
     let substeps = t.report.substeps.max(1) as f32;
     let gpu_sim: Option<f32> = t.stages.map(|s| s.iter().sum::<f32>() * substeps);
     ui.label(format!("{count} particles, h = {:.1} mm", derived.h * 1e3));
@@ -108,32 +145,25 @@ fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
     }
     ui.separator();
     ui.horizontal(|ui| {
-        let label = if hook.controls.paused {
-            "Resume"
-        } else {
-            "Pause"
-        };
+        let label = if controls.paused { "Resume" } else { "Pause" };
         if ui.button(label).clicked() {
-            hook.controls.paused = !hook.controls.paused;
+            controls.paused = !controls.paused;
         }
         if ui
-            .add_enabled(hook.controls.paused, egui::Button::new("Step"))
+            .add_enabled(controls.paused, egui::Button::new("Step"))
             .clicked()
         {
-            hook.request_step();
+            asked.step = true;
         }
         if ui.button("Reset").clicked() {
-            hook.request_reset();
+            asked.reset = true;
         }
     });
-    ui.checkbox(
-        &mut hook.controls.surface,
-        "smooth water surface (else spheres)",
-    );
+    ui.checkbox(&mut controls.surface, "smooth water surface (else spheres)");
     ui.horizontal(|ui| {
         ui.label("colour");
         for mode in ColorMode::ALL {
-            ui.radio_value(&mut hook.controls.color_mode, mode, mode.label());
+            ui.radio_value(&mut controls.color_mode, mode, mode.label());
         }
     });
     ui.separator();
@@ -220,16 +250,15 @@ fn contents(ui: &mut egui::Ui, hook: &mut SphHook) {
         ui.data_mut(|d| d.insert_temp(id, params.particle_spacing));
     }
     if changed {
-        hook.edit(params);
+        asked.edited = Some(params);
     }
     ui.separator();
     ui.label("pointer (interaction mode: left pushes, right pulls)");
     ui.add(
-        egui::Slider::new(&mut hook.controls.pointer_radius, POINTER_RADIUS_RANGE)
-            .text("radius (m)"),
+        egui::Slider::new(&mut controls.pointer_radius, POINTER_RADIUS_RANGE).text("radius (m)"),
     );
     ui.add(
-        egui::Slider::new(&mut hook.controls.pointer_strength, POINTER_STRENGTH_RANGE)
+        egui::Slider::new(&mut controls.pointer_strength, POINTER_STRENGTH_RANGE)
             .text("strength (m/s²)"),
     );
 }

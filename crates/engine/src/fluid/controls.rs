@@ -1,0 +1,60 @@
+//! What the player tunes (the panel's controls, with the ranges every
+//! slider keeps to) and what the panel shows (the frame's timings).
+
+use onde_sph::{DFSPH_STAGES, SolverStats, StepReport};
+
+use super::build::SizeOptions;
+use super::color::ColorMode;
+
+/// What the panel and the pointer can change, with the ranges the panel
+/// allows; every value in range keeps the fluid stable (tests/fluid_game.rs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Controls {
+    pub color_mode: ColorMode,
+    /// A smooth screen-space water surface; else lit spheres.
+    pub surface: bool,
+    pub paused: bool,
+    /// Radius of the push/pull tube around the pointer ray (m).
+    pub pointer_radius: f32,
+    /// Acceleration at the ray (m/s²).
+    pub pointer_strength: f32,
+    pub size: SizeOptions,
+}
+
+impl Default for Controls {
+    fn default() -> Self {
+        Self {
+            color_mode: ColorMode::Speed,
+            surface: true,
+            paused: false,
+            pointer_radius: 0.15,
+            pointer_strength: 40.0,
+            size: SizeOptions::default(),
+        }
+    }
+}
+
+pub const STIFFNESS_RANGE: std::ops::RangeInclusive<f32> = 50.0..=5000.0;
+pub const VISCOSITY_RANGE: std::ops::RangeInclusive<f32> = 0.0..=20.0;
+pub const SPACING_RANGE: std::ops::RangeInclusive<f32> = 0.025..=0.1;
+pub const SUBSTEP_RANGE: std::ops::RangeInclusive<u32> = 1..=64;
+pub const GRAVITY_RANGE: std::ops::RangeInclusive<f32> = -30.0..=30.0;
+pub const POINTER_RADIUS_RANGE: std::ops::RangeInclusive<f32> = 0.02..=0.6;
+pub const POINTER_STRENGTH_RANGE: std::ops::RangeInclusive<f32> = 0.0..=200.0;
+
+/// Timings of the last frames, for the panel.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameTimes {
+    pub frame_ms: f32,
+    /// CPU time to record the simulation's passes.
+    pub record_ms: f32,
+    /// GPU time of one sub-step, per stage ([`FrameTimes::stage_names`]),
+    /// where timestamps exist.
+    pub stages: Option<[f32; DFSPH_STAGES.len()]>,
+    pub stage_names: &'static [&'static str],
+    /// What the pressure solves of a recent frame did (DFSPH).
+    pub solver: Option<SolverStats>,
+    /// GPU time of the engine's main render pass (entities and water).
+    pub render_gpu_ms: Option<f32>,
+    pub report: StepReport,
+}

@@ -1,0 +1,123 @@
+//! The twin of the boundary terms in `shaders/sph/common.wgsl`: the
+//! colliders' and the container's surfaces, and the analytic share of rest
+//! fluid beyond them in density and its gradient.
+
+use glam::Vec3;
+
+use super::grid::v3;
+use crate::gpu_types::{GpuCollider, SimParams};
+use crate::kernel;
+
+/// Signed distance and outward normal of a collider at `p`.
+pub fn collider_surface(sp: &SimParams, c: &GpuCollider, p: Vec3) -> (f32, Vec3) {
+    let center = v3(c.prev_center).lerp(v3(c.center), sp.substep_alpha);
+    if c.kind == 1 {
+        let d = p - center;
+        let len = d.length();
+        let n = if len > 1e-12 { d / len } else { Vec3::Y };
+        return (len - c.half_extents[0], n);
+    }
+    let rot = glam::Quat::from_array(c.rotation);
+    let local = rot.conjugate() * (p - center);
+    let q = local.abs() - v3(c.half_extents);
+    let (dist, n_local) = if q.cmpgt(Vec3::ZERO).any() {
+        let outside = q.max(Vec3::ZERO);
+        let dist = outside.length();
+        (dist, local.signum() * outside / dist)
+    } else {
+        let dist = q.max_element();
+        let axis = if q.x >= q.y && q.x >= q.z {
+            0
+        } else if q.y >= q.z {
+            1
+        } else {
+            2
+        };
+        let sign = if local[axis] >= 0.0 { 1.0 } else { -1.0 };
+        (dist, Vec3::AXES[axis] * sign)
+    };
+    (dist, rot * n_local)
+}
+
+/// `wall_density_fraction`: the walls as a union, 1 − Π(1 − φ_k) (DFSPH),
+/// or as the seed's sum (WCSPH).
+pub fn wall_density_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
+    if sp.wall_union == 0 {
+        return wall_sum_fraction(sp, colliders, p);
+    }
+    let lo = (p - v3(sp.box_min)) / sp.h;
+    let hi = (v3(sp.box_max) - p) / sp.h;
+    let mut empty: f32 = (0..3)
+        .map(|k| (1.0 - kernel::wall_phi(lo[k])) * (1.0 - kernel::wall_phi(hi[k])))
+        .product();
+    for c in colliders {
+        empty *= 1.0 - kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h);
+    }
+    1.0 - empty
+}
+
+/// The gradient of [`wall_density_fraction`] (points into the walls).
+pub fn wall_density_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
+    if sp.wall_union == 0 {
+        return wall_sum_gradient(sp, colliders, p);
+    }
+    wall_terms(sp, colliders, p).0
+}
+
+/// `wall_sum_fraction`: the seed's Σ φ_k.
+pub fn wall_sum_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
+    let lo = (p - v3(sp.box_min)) / sp.h;
+    let hi = (v3(sp.box_max) - p) / sp.h;
+    let mut phi: f32 = (0..3)
+        .map(|k| kernel::wall_phi(lo[k]) + kernel::wall_phi(hi[k]))
+        .sum();
+    for c in colliders {
+        phi += kernel::wall_phi(collider_surface(sp, c, p).0 / sp.h);
+    }
+    phi
+}
+
+/// `wall_sum_gradient`: the gradient of [`wall_sum_fraction`].
+pub fn wall_sum_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
+    let lo = (p - v3(sp.box_min)) / sp.h;
+    let hi = (v3(sp.box_max) - p) / sp.h;
+    let k = 2.0 / sp.h;
+    let mut g = k * Vec3::new(
+        kernel::wall_g(hi.x) - kernel::wall_g(lo.x),
+        kernel::wall_g(hi.y) - kernel::wall_g(lo.y),
+        kernel::wall_g(hi.z) - kernel::wall_g(lo.z),
+    );
+    for c in colliders {
+        let (dist, n) = collider_surface(sp, c, p);
+        g -= k * kernel::wall_g(dist / sp.h) * n;
+    }
+    g
+}
+
+/// `wall_terms` in `shaders/sph/common.wgsl`: the union's gradient and its
+/// sum weighted by each wall's velocity, in one pass over the walls.
+pub fn wall_terms(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> (Vec3, f32) {
+    let lo = (p - v3(sp.box_min)) / sp.h;
+    let hi = (v3(sp.box_max) - p) / sp.h;
+    let k = 2.0 / sp.h;
+    let mut empty = 1.0;
+    let mut sum = Vec3::ZERO;
+    let mut moving = 0.0;
+    for a in 0..3 {
+        let (phi_lo, phi_hi) = (kernel::wall_phi(lo[a]), kernel::wall_phi(hi[a]));
+        empty *= (1.0 - phi_lo) * (1.0 - phi_hi);
+        sum += (k * kernel::wall_g(hi[a]) / (1.0 - phi_hi)
+            - k * kernel::wall_g(lo[a]) / (1.0 - phi_lo))
+            * Vec3::AXES[a];
+    }
+    for c in colliders {
+        let (dist, n) = collider_surface(sp, c, p);
+        let delta = dist / sp.h;
+        let phi = kernel::wall_phi(delta);
+        empty *= 1.0 - phi;
+        let g = -k * kernel::wall_g(delta) / (1.0 - phi) * n;
+        sum += g;
+        moving += v3(c.velocity).dot(g);
+    }
+    (empty * sum, empty * moving)
+}

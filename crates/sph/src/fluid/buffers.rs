@@ -1,0 +1,155 @@
+//! The fluid's GPU buffers and the one bind group every pass uses (its
+//! layout is `shaders/sph/common.wgsl`'s, extended by
+//! `shaders/dfsph/common.wgsl`).
+
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use crate::bindings::{self, storage};
+use crate::gpu_types::{GpuCollider, MAX_NEIGHBOURS, SimParams};
+use crate::solver_stats::HEAD_BYTES;
+use crate::validate::STORAGE_BINDINGS;
+use crate::{DerivedParams, MAX_COLLIDERS, MAX_SUBSTEPS, Particle};
+
+/// Bytes between the sub-steps' uniform blocks (the dynamic-offset
+/// alignment every adapter guarantees).
+pub(crate) const SLOT: u64 = 256;
+/// Threads per workgroup of the particle passes.
+pub(crate) const WG: u32 = 64;
+
+pub(crate) struct Buffers {
+    pub params: wgpu::Buffer,
+    pub positions: wgpu::Buffer,
+    pub velocities: wgpu::Buffer,
+    pub ext_forces: wgpu::Buffer,
+    pub keys: wgpu::Buffer,
+    pub order: wgpu::Buffer,
+    pub sorted_pos: wgpu::Buffer,
+    pub sorted_vel: wgpu::Buffer,
+    pub sorted_state: wgpu::Buffer,
+    pub sorted_accel: wgpu::Buffer,
+    pub cell_start: wgpu::Buffer,
+    pub colliders: wgpu::Buffer,
+    /// DFSPH (16-byte stand-ins for WCSPH): per-particle warm start, the
+    /// neighbour lists, per-slot solver state, the solver's control block
+    /// and its indirect dispatch arguments.
+    pub warm: wgpu::Buffer,
+    pub neighbours: wgpu::Buffer,
+    pub sorted_solver: wgpu::Buffer,
+    pub solver: wgpu::Buffer,
+    pub args: wgpu::Buffer,
+}
+
+/// `[x, y, z, w]` per particle, as the shaders' `vec4<f32>` buffers.
+pub(crate) fn vec4s(v: impl Iterator<Item = (Vec3, f32)>) -> Vec<[f32; 4]> {
+    v.map(|(a, w)| [a.x, a.y, a.z, w]).collect()
+}
+
+impl Buffers {
+    /// Buffers for `particles`; `dfsph`: with the solver's full-size state.
+    pub fn new(
+        device: &wgpu::Device,
+        derived: &DerivedParams,
+        particles: &[Particle],
+        dfsph: bool,
+    ) -> Self {
+        let storage_usage = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_DST
+            | wgpu::BufferUsages::COPY_SRC;
+        // vertex usage lets a renderer draw straight from the particle buffers
+        let init = |label: &str, data: &[[f32; 4]]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(data),
+                usage: storage_usage | wgpu::BufferUsages::VERTEX,
+            })
+        };
+        let empty = |label: &str, size: u64, extra: wgpu::BufferUsages| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: storage_usage | extra,
+                mapped_at_creation: false,
+            })
+        };
+        let plain = wgpu::BufferUsages::empty();
+        let n = particles.len() as u64;
+        // WCSPH binds 16-byte stand-ins for DFSPH's per-particle state
+        let per_particle = |bytes: u64| if dfsph { bytes * n } else { 16 };
+        let cells = derived.num_cells() as u64;
+        Self {
+            params: bindings::uniform_buffer(device, "sph::params", SLOT * MAX_SUBSTEPS as u64),
+            positions: init(
+                "sph::positions",
+                &vec4s(particles.iter().map(|p| (p.position, 0.0))),
+            ),
+            velocities: init(
+                "sph::velocities",
+                &vec4s(particles.iter().map(|p| (p.velocity, 0.0))),
+            ),
+            ext_forces: empty("sph::ext_forces", 16 * n, plain),
+            keys: empty("sph::keys", 4 * n, plain),
+            order: empty("sph::order", 4 * n, plain),
+            sorted_pos: empty("sph::sorted_pos", 16 * n, plain),
+            sorted_vel: empty("sph::sorted_vel", 16 * n, plain),
+            sorted_state: empty("sph::sorted_state", 8 * n, plain),
+            sorted_accel: empty("sph::sorted_accel", 16 * n, plain),
+            cell_start: empty("sph::cell_start", 4 * (cells + 1), plain),
+            colliders: empty(
+                "sph::colliders",
+                (size_of::<GpuCollider>() * MAX_COLLIDERS) as u64,
+                plain,
+            ),
+            warm: empty("dfsph::warm", per_particle(16), plain),
+            neighbours: empty(
+                "dfsph::neighbours",
+                per_particle(4 * (1 + MAX_NEIGHBOURS as u64)),
+                plain,
+            ),
+            sorted_solver: empty("dfsph::sorted_solver", per_particle(16), plain),
+            solver: empty(
+                "dfsph::solver",
+                HEAD_BYTES + 8 * n.div_ceil(WG as u64),
+                plain,
+            ),
+            args: empty("dfsph::args", 32, wgpu::BufferUsages::INDIRECT),
+        }
+    }
+
+    /// The layout and bind group of every pass: the sub-step's uniform block
+    /// at binding 0 (dynamic offset), then the storage buffers in the order
+    /// of `shaders/sph/common.wgsl`.
+    pub fn bind(&self, device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::BindGroup) {
+        let params_size = size_of::<SimParams>() as u64;
+        let mut entries = vec![bindings::uniform(
+            0,
+            wgpu::ShaderStages::COMPUTE,
+            true,
+            params_size,
+        )];
+        entries.extend((1..=STORAGE_BINDINGS).map(|b| storage(b, false)));
+        let layout = bindings::layout(device, "sph", &entries);
+        let storage_buffers = [
+            &self.positions,
+            &self.velocities,
+            &self.ext_forces,
+            &self.keys,
+            &self.order,
+            &self.sorted_pos,
+            &self.sorted_vel,
+            &self.sorted_state,
+            &self.sorted_accel,
+            &self.cell_start,
+            &self.colliders,
+            &self.warm,
+            &self.neighbours,
+            &self.sorted_solver,
+            &self.solver,
+        ];
+        debug_assert_eq!(storage_buffers.len(), STORAGE_BINDINGS as usize);
+        let resources = std::iter::once(bindings::slot(&self.params, params_size))
+            .chain(storage_buffers.iter().map(|b| b.as_entire_binding()));
+        let group = bindings::group(device, "sph", &layout, resources);
+        (layout, group)
+    }
+}

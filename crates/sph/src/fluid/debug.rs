@@ -1,0 +1,71 @@
+//! Blocking read-backs of the fluid's state: the particles, and the
+//! internal buffers the tests compare with the CPU twin stage by stage.
+
+use glam::Vec3;
+
+use super::Fluid;
+use crate::gpu_types::GpuSolverHead;
+use crate::readback::read_buffer;
+use crate::solver_stats::HEAD_BYTES;
+use crate::{FluidError, ParticleState};
+
+/// Internal buffers of the last sub-step, read back for tests.
+#[derive(Clone, Debug, Default)]
+pub struct DebugState {
+    pub keys: Vec<u32>,
+    pub order: Vec<u32>,
+    /// First sorted slot with key >= c, for every cell c and one past.
+    pub cell_start: Vec<u32>,
+    /// (density, pressure) per sorted slot.
+    pub sorted_state: Vec<[f32; 2]>,
+    /// Acceleration per sorted slot (DFSPH: the non-pressure part).
+    pub sorted_accel: Vec<[f32; 4]>,
+    /// DFSPH: neighbour counts then lists (see `shaders/dfsph/common.wgsl`).
+    pub neighbours: Vec<u32>,
+    /// DFSPH: alpha, source, kappa sums (divergence, density) per sorted slot.
+    pub sorted_solver: Vec<[f32; 4]>,
+    /// DFSPH: velocities per sorted slot after the last solve.
+    pub sorted_vel: Vec<[f32; 4]>,
+    /// DFSPH: the solver's frame statistics and control blocks.
+    pub solver_head: GpuSolverHead,
+}
+
+impl Fluid {
+    /// Blocking read-back of every particle, in input order.
+    pub fn read_particles(&self) -> Result<Vec<ParticleState>, FluidError> {
+        let pos: Vec<[f32; 4]> = self.read(&self.buffers.positions)?;
+        let vel: Vec<[f32; 4]> = self.read(&self.buffers.velocities)?;
+        Ok(pos
+            .iter()
+            .zip(&vel)
+            .map(|(p, v)| ParticleState {
+                position: Vec3::new(p[0], p[1], p[2]),
+                velocity: Vec3::new(v[0], v[1], v[2]),
+                density: p[3],
+                pressure: v[3],
+            })
+            .collect())
+    }
+
+    /// Blocking read-back of the internal buffers (tests compare them with
+    /// the CPU twin stage by stage).
+    pub fn read_debug(&self) -> Result<DebugState, FluidError> {
+        let b = &self.buffers;
+        let head: Vec<u8> = self.read(&b.solver)?;
+        Ok(DebugState {
+            keys: self.read(&b.keys)?,
+            order: self.read(&b.order)?,
+            cell_start: self.read(&b.cell_start)?,
+            sorted_state: self.read(&b.sorted_state)?,
+            sorted_accel: self.read(&b.sorted_accel)?,
+            neighbours: self.read(&b.neighbours)?,
+            sorted_solver: self.read(&b.sorted_solver)?,
+            sorted_vel: self.read(&b.sorted_vel)?,
+            solver_head: bytemuck::pod_read_unaligned(&head[..HEAD_BYTES as usize]),
+        })
+    }
+
+    fn read<T: bytemuck::Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, FluidError> {
+        read_buffer(&self.device, &self.queue, buffer)
+    }
+}

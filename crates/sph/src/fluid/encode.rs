@@ -1,0 +1,136 @@
+//! Recording a sub-step's passes: one compute pass per [`Stage`], each
+//! solve a compute pass of its own with indirect dispatches.
+
+use super::Fluid;
+use super::buffers::WG;
+use crate::Stage;
+use crate::dfsph::Dfsph;
+
+/// The dispatch limit per dimension: longer dispatches wrap into y.
+const MAX_GROUPS_X: u32 = 65535;
+
+impl Fluid {
+    pub(super) fn groups(threads: u32) -> (u32, u32) {
+        let groups = threads.div_ceil(WG);
+        let x = groups.min(MAX_GROUPS_X);
+        (x, groups.div_ceil(x))
+    }
+
+    /// The timer's writes for `stage` (its slot is its place in the running
+    /// solver's sub-step), when this sub-step is timed.
+    fn timestamps(
+        &self,
+        timed: bool,
+        stage: Stage,
+    ) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        let slot = self.stage_order().iter().position(|s| *s == stage)?;
+        self.timer
+            .as_ref()
+            .filter(|_| timed)
+            .map(|t| t.compute_writes(slot))
+    }
+
+    fn pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        stage: Stage,
+        pipeline: &wgpu::ComputePipeline,
+        offset: u32,
+        timed: bool,
+    ) {
+        let threads = if stage.over_cells() {
+            self.derived.num_cells() + 1
+        } else {
+            self.n
+        };
+        let (x, y) = Self::groups(threads);
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(stage.label()),
+            timestamp_writes: self.timestamps(timed, stage),
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[offset]);
+        pass.dispatch_workgroups(x, y, 1);
+    }
+
+    /// Both solvers' grid: hash → sort → ranges → reorder, after which
+    /// particles sit in cell order and each cell's range is known.
+    fn encode_grid(&self, encoder: &mut wgpu::CommandEncoder, offset: u32, timed: bool) {
+        let p = &self.pipelines;
+        self.pass(encoder, Stage::Hash, &p.hash, offset, timed);
+        let sort_timer = self.timestamps(timed, Stage::Sort);
+        self.sort.encode(encoder, &self.sort_binding, sort_timer);
+        self.pass(encoder, Stage::Ranges, &p.ranges, offset, timed);
+        self.pass(encoder, Stage::Reorder, &p.reorder, offset, timed);
+    }
+
+    /// hash → sort → ranges → reorder → neighbours → density (ρ, α) →
+    /// divergence solve → viscosity (non-pressure forces) → density solve →
+    /// integrate. Each solve is one compute pass: its warm start, then the
+    /// recorded number of (error, check, update), the error and update
+    /// dispatched indirectly with counts the check sets to zero once the
+    /// error is met, and a last error and check.
+    pub(super) fn encode_dfsph_substep(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        d: &Dfsph,
+        offset: u32,
+        timed: bool,
+    ) {
+        let dp = &d.pipelines;
+        self.encode_grid(encoder, offset, timed);
+        self.pass(encoder, Stage::Neighbours, &dp.neighbours, offset, timed);
+        self.pass(encoder, Stage::Density, &dp.density, offset, timed);
+        self.encode_solve(encoder, d, 0, Stage::Divergence, offset, timed);
+        self.pass(encoder, Stage::Viscosity, &dp.viscosity, offset, timed);
+        self.encode_solve(encoder, d, 1, Stage::Pressure, offset, timed);
+        self.pass(encoder, Stage::Integrate, &dp.integrate, offset, timed);
+    }
+
+    fn encode_solve(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        d: &Dfsph,
+        solve: usize,
+        stage: Stage,
+        offset: u32,
+        timed: bool,
+    ) {
+        let dp = &d.pipelines;
+        let (x, y) = Self::groups(self.n);
+        let args = 16 * solve as u64;
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(stage.label()),
+            timestamp_writes: self.timestamps(timed, stage),
+        });
+        pass.set_bind_group(0, &self.bind_group, &[offset]);
+        pass.set_bind_group(1, &d.ctl_group, &[]);
+        pass.set_pipeline(&dp.warm_start[solve]);
+        pass.dispatch_workgroups(x, y, 1);
+        let iterations = d.recorded[solve];
+        for it in 0..=iterations {
+            pass.set_pipeline(&dp.error[solve]);
+            pass.dispatch_workgroups_indirect(&self.buffers.args, args);
+            pass.set_pipeline(&dp.check[solve]);
+            pass.dispatch_workgroups(1, 1, 1);
+            if it < iterations {
+                pass.set_pipeline(&dp.pressure_solve[solve]);
+                pass.dispatch_workgroups_indirect(&self.buffers.args, args);
+            }
+        }
+    }
+
+    /// hash → sort → ranges → reorder → density → forces → integrate.
+    pub(super) fn encode_substep(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        offset: u32,
+        timed: bool,
+    ) {
+        let p = &self.pipelines;
+        self.encode_grid(encoder, offset, timed);
+        self.pass(encoder, Stage::Density, &p.density, offset, timed);
+        self.pass(encoder, Stage::Forces, &p.forces, offset, timed);
+        self.pass(encoder, Stage::Integrate, &p.integrate, offset, timed);
+    }
+}

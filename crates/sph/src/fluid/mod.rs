@@ -1,0 +1,352 @@
+//! The GPU fluid: its state, its parameters, and the frame of passes it
+//! records. Buffers and their bind group are in [`buffers`], the passes'
+//! recording in [`encode`], blocking read-backs in [`debug`].
+
+mod buffers;
+mod debug;
+mod encode;
+
+use glam::Vec3;
+
+use crate::bindings;
+use crate::dfsph::{Dfsph, recorded_iterations};
+use crate::gpu_types::{GpuCollider, SimParams};
+use crate::params::substeps;
+use crate::shaders::{self, compute_pipeline};
+use crate::sort::{RadixSort, SortBinding};
+use crate::stage::{DFSPH_STAGES, STAGES, Stage};
+use crate::timing::PassTimer;
+use crate::validate::{
+    check_device, validate_colliders, validate_forces, validate_particles, validate_pointer,
+};
+use crate::{
+    Collider, DerivedParams, FluidError, FluidParams, MAX_SUBSTEPS, Particle, Pointer, Solver,
+    SolverStats,
+};
+use buffers::{Buffers, SLOT, vec4s};
+pub use debug::DebugState;
+
+/// What one [`Fluid::step`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct StepReport {
+    pub substeps: u32,
+    pub substep_dt: f32,
+    /// Simulated seconds: `substeps * substep_dt`, less than the requested
+    /// dt when the sub-step cap bites.
+    pub simulated: f32,
+}
+
+struct Pipelines {
+    hash: wgpu::ComputePipeline,
+    ranges: wgpu::ComputePipeline,
+    reorder: wgpu::ComputePipeline,
+    density: wgpu::ComputePipeline,
+    forces: wgpu::ComputePipeline,
+    integrate: wgpu::ComputePipeline,
+}
+
+/// An SPH fluid living on the GPU.
+pub struct Fluid {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    params: FluidParams,
+    derived: DerivedParams,
+    n: u32,
+    buffers: Buffers,
+    pipelines: Pipelines,
+    bind_group: wgpu::BindGroup,
+    sort: RadixSort,
+    sort_binding: SortBinding,
+    colliders: Vec<Collider>,
+    pointer: Option<Pointer>,
+    slot_cursor: u32,
+    time: f64,
+    timer: Option<PassTimer>,
+    dfsph: Option<Dfsph>,
+}
+
+impl Fluid {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        params: FluidParams,
+        particles: &[Particle],
+    ) -> Result<Self, FluidError> {
+        let derived = params.derive()?;
+        validate_particles(&params, particles)?;
+        check_device(&device.limits(), &params, &derived, particles.len())?;
+        let n = particles.len() as u32;
+        let df = params.solver == Solver::Dfsph;
+        let buffers = Buffers::new(device, &derived, particles, df);
+        let (layout, bind_group) = buffers.bind(device);
+        let pipeline_layout = bindings::pipeline_layout(device, "sph", &[&layout]);
+        let pipe = |k| compute_pipeline(device, &pipeline_layout, k);
+        let pipelines = Pipelines {
+            hash: pipe(&shaders::HASH),
+            ranges: pipe(&shaders::RANGES),
+            reorder: pipe(&shaders::REORDER),
+            density: pipe(&shaders::DENSITY),
+            forces: pipe(&shaders::FORCES),
+            integrate: pipe(&shaders::INTEGRATE),
+        };
+        let dfsph = df.then(|| {
+            Dfsph::new(
+                device,
+                &layout,
+                &pipeline_layout,
+                &buffers.args,
+                &params,
+                particles,
+            )
+        });
+        let mut sort = RadixSort::new(device, n);
+        sort.prepare(queue, n, derived.key_bits());
+        let sort_binding = sort.bind(device, &buffers.keys, &buffers.order);
+        Ok(Self {
+            device: device.clone(),
+            queue: queue.clone(),
+            params,
+            derived,
+            n,
+            buffers,
+            pipelines,
+            bind_group,
+            sort,
+            sort_binding,
+            colliders: Vec::new(),
+            pointer: None,
+            slot_cursor: 0,
+            time: 0.0,
+            timer: PassTimer::new(
+                device,
+                queue,
+                STAGES.len().max(DFSPH_STAGES.len()),
+                "sph::timestamps",
+            ),
+            dfsph,
+        })
+    }
+
+    pub fn len(&self) -> usize {
+        self.n as usize
+    }
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+    pub fn params(&self) -> &FluidParams {
+        &self.params
+    }
+    pub fn derived(&self) -> &DerivedParams {
+        &self.derived
+    }
+    /// Simulated seconds since creation.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Positions, `vec4<f32>` per particle: xyz (m), w = density (kg/m³).
+    /// STORAGE | VERTEX, so a renderer can draw from it directly.
+    pub fn positions_buffer(&self) -> &wgpu::Buffer {
+        &self.buffers.positions
+    }
+    /// Velocities, `vec4<f32>`: xyz (m/s), w = pressure (Pa).
+    pub fn velocities_buffer(&self) -> &wgpu::Buffer {
+        &self.buffers.velocities
+    }
+
+    /// Changes the parameters that do not shape the particles or the grid
+    /// (stiffness, viscosity, gravity, walls, sub-steps...). Spacing,
+    /// smoothing ratio, density and container need a new `Fluid`.
+    pub fn set_params(&mut self, params: FluidParams) -> Result<(), FluidError> {
+        let derived = params.derive()?;
+        let p = &self.params;
+        let fixed = [
+            (
+                "particle_spacing",
+                p.particle_spacing == params.particle_spacing,
+            ),
+            (
+                "smoothing_ratio",
+                p.smoothing_ratio == params.smoothing_ratio,
+            ),
+            ("rest_density", p.rest_density == params.rest_density),
+            ("container", p.container == params.container),
+            ("solver", p.solver == params.solver),
+        ];
+        if let Some((name, _)) = fixed.iter().find(|(_, same)| !same) {
+            return Err(FluidError::NeedsRebuild { name });
+        }
+        self.params = params;
+        self.derived = derived;
+        Ok(())
+    }
+
+    /// Replaces the solid colliders; they are used from the next `step` on.
+    pub fn set_colliders(&mut self, colliders: &[Collider]) -> Result<(), FluidError> {
+        validate_colliders(colliders)?;
+        self.colliders = colliders.to_vec();
+        Ok(())
+    }
+
+    /// Sets or clears the interaction pointer.
+    pub fn set_pointer(&mut self, pointer: Option<Pointer>) -> Result<(), FluidError> {
+        validate_pointer(&pointer)?;
+        self.pointer = pointer;
+        Ok(())
+    }
+
+    /// Per-particle external forces (N), in input order; they stay until
+    /// replaced. An empty slice clears them.
+    pub fn set_external_forces(&mut self, forces: &[Vec3]) -> Result<(), FluidError> {
+        validate_forces(forces, self.n as usize)?;
+        let data = if forces.is_empty() {
+            vec![[0.0f32; 4]; self.n as usize]
+        } else {
+            vec4s(forces.iter().map(|f| (*f, 0.0)))
+        };
+        self.queue
+            .write_buffer(&self.buffers.ext_forces, 0, bytemuck::cast_slice(&data));
+        Ok(())
+    }
+
+    /// Sub-steps `step(dt)` would take, and their length: WCSPH's acoustic
+    /// bound, or DFSPH's λ s / v_max from the last read-back largest speed,
+    /// raised by what gravity can add in the frame.
+    pub fn substeps_for(&self, dt: f32) -> (u32, f32) {
+        substeps(dt, self.substep_bound(dt), self.params.max_substeps)
+    }
+
+    /// The longest sub-step a frame of `dt` may take now (s).
+    pub fn substep_bound(&self, dt: f32) -> f32 {
+        let v_max = self.dfsph.as_ref().map_or(0.0, |d| d.v_max);
+        self.derived.substep_bound(v_max, dt)
+    }
+
+    /// The pass names of a sub-step of the running solver, in order.
+    pub fn stages(&self) -> &'static [&'static str] {
+        match self.dfsph {
+            Some(_) => &DFSPH_STAGES,
+            None => &STAGES,
+        }
+    }
+
+    /// The passes of a sub-step of the running solver, in order.
+    pub fn stage_order(&self) -> &'static [Stage] {
+        match self.dfsph {
+            Some(_) => &Stage::DFSPH,
+            None => &Stage::WCSPH,
+        }
+    }
+
+    /// What the solves of a recent frame did (DFSPH only), read back
+    /// without stalling; `None` until the first read-back arrives.
+    pub fn solver_stats(&self) -> Option<SolverStats> {
+        self.dfsph.as_ref()?.stats.latest()
+    }
+
+    /// DFSPH: iterations recorded per solve in the last frame, [divergence,
+    /// density]: the cap the solves ran under (at most `max_iterations`).
+    pub fn recorded_iterations(&self) -> Option<[u32; 2]> {
+        Some(self.dfsph.as_ref()?.recorded)
+    }
+
+    /// Records one frame of `dt` seconds into `encoder`: as many sub-steps
+    /// as the stability bound asks, each the full pass sequence of
+    /// [`Fluid::stage_order`]. Submit the encoder before the next `step`'s uniforms
+    /// would overwrite these (at most 64 sub-steps per submission).
+    pub fn step(&mut self, encoder: &mut wgpu::CommandEncoder, dt: f32) -> StepReport {
+        if let Some(d) = &mut self.dfsph {
+            let stats = d.stats.latest();
+            if let Some(stats) = stats {
+                d.v_max = stats.max_speed;
+            }
+            d.recorded = recorded_iterations(stats.as_ref(), &self.params);
+        }
+        let (count, sub_dt) = self.substeps_for(dt);
+        if count == 0 {
+            return StepReport::default();
+        }
+        if self.slot_cursor + count > MAX_SUBSTEPS {
+            self.slot_cursor = 0;
+        }
+        let first = self.slot_cursor;
+        self.slot_cursor += count;
+
+        let gpu: Vec<GpuCollider> = self.colliders.iter().map(GpuCollider::from).collect();
+        if !gpu.is_empty() {
+            self.queue
+                .write_buffer(&self.buffers.colliders, 0, bytemuck::cast_slice(&gpu));
+        }
+        let mut bytes = vec![0u8; (SLOT * count as u64) as usize];
+        for s in 0..count {
+            let mut sp = SimParams::new(
+                &self.params,
+                &self.derived,
+                self.n,
+                self.colliders.len() as u32,
+                self.pointer,
+            );
+            sp.dt = sub_dt;
+            sp.max_speed = self.derived.speed_cap(sub_dt);
+            sp.substep_alpha = (s + 1) as f32 / count as f32;
+            if let Some(d) = &self.dfsph {
+                sp.max_iterations = d.recorded[0];
+                sp.max_iterations_density = d.recorded[1];
+            }
+            let at = (s as u64 * SLOT) as usize;
+            bytes[at..at + size_of::<SimParams>()].copy_from_slice(bytemuck::bytes_of(&sp));
+        }
+        self.queue
+            .write_buffer(&self.buffers.params, first as u64 * SLOT, &bytes);
+        let timed = self.timer.as_ref().is_some_and(|t| t.can_time());
+        if self.dfsph.is_some() {
+            // the frame's statistics restart; the control blocks are reset
+            // by each solve's warm start
+            let frame_stats = size_of::<crate::gpu_types::GpuFrameStats>() as u64;
+            encoder.clear_buffer(&self.buffers.solver, 0, Some(frame_stats));
+        }
+        for s in 0..count {
+            let offset = ((first + s) as u64 * SLOT) as u32;
+            match &self.dfsph {
+                Some(d) => self.encode_dfsph_substep(encoder, d, offset, timed && s == 0),
+                None => self.encode_substep(encoder, offset, timed && s == 0),
+            }
+        }
+        if timed && let Some(timer) = &mut self.timer {
+            timer.finish(encoder);
+        }
+        if let Some(d) = &mut self.dfsph {
+            d.stats.copy(encoder, &self.buffers.solver);
+        }
+        // colliders rest from now on unless moved again
+        for c in &mut self.colliders {
+            c.prev_center = c.center;
+            c.velocity = Vec3::ZERO;
+        }
+        let simulated = count as f32 * sub_dt;
+        self.time += simulated as f64;
+        StepReport {
+            substeps: count,
+            substep_dt: sub_dt,
+            simulated,
+        }
+    }
+
+    /// Call after submitting a frame: starts reading its stage timings and
+    /// solver statistics (DFSPH takes its next time step from them).
+    pub fn fetch_timings(&mut self) {
+        if let Some(t) = &mut self.timer {
+            t.fetch();
+        }
+        if let Some(d) = &mut self.dfsph {
+            d.stats.fetch();
+        }
+    }
+
+    /// GPU milliseconds per stage ([`Fluid::stages`] order) of one sub-step
+    /// of a recent frame; `None` where the adapter has no timestamp queries.
+    pub fn stage_timings(&self) -> Option<Vec<f32>> {
+        let mut ms = self.timer.as_ref()?.latest()?;
+        ms.truncate(self.stages().len());
+        Some(ms)
+    }
+}

@@ -1,0 +1,86 @@
+//! The passes of a sub-step, named once: their order per solver, their GPU
+//! timing labels, and what each dispatch runs over.
+
+/// One pass (or, for `Divergence` and `Pressure`, one whole DFSPH solve:
+/// warm start and iterations) of a sub-step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Stage {
+    Hash,
+    Sort,
+    Ranges,
+    Reorder,
+    Neighbours,
+    Density,
+    Divergence,
+    Forces,
+    Viscosity,
+    Pressure,
+    Integrate,
+}
+
+impl Stage {
+    /// A WCSPH sub-step: hash → sort → ranges → reorder → density → forces →
+    /// integrate.
+    pub const WCSPH: [Stage; 7] = [
+        Stage::Hash,
+        Stage::Sort,
+        Stage::Ranges,
+        Stage::Reorder,
+        Stage::Density,
+        Stage::Forces,
+        Stage::Integrate,
+    ];
+
+    /// A DFSPH sub-step: the grid as WCSPH's, then neighbour lists, density
+    /// and α, the divergence solve, viscosity, the density solve, integrate.
+    pub const DFSPH: [Stage; 10] = [
+        Stage::Hash,
+        Stage::Sort,
+        Stage::Ranges,
+        Stage::Reorder,
+        Stage::Neighbours,
+        Stage::Density,
+        Stage::Divergence,
+        Stage::Viscosity,
+        Stage::Pressure,
+        Stage::Integrate,
+    ];
+
+    /// The timing label (the panel's and the stats' stage name).
+    pub const fn label(self) -> &'static str {
+        match self {
+            Stage::Hash => "hash",
+            Stage::Sort => "sort",
+            Stage::Ranges => "ranges",
+            Stage::Reorder => "reorder",
+            Stage::Neighbours => "neighbours",
+            Stage::Density => "density",
+            Stage::Divergence => "divergence",
+            Stage::Forces => "forces",
+            Stage::Viscosity => "viscosity",
+            Stage::Pressure => "pressure",
+            Stage::Integrate => "integrate",
+        }
+    }
+
+    /// Whether the pass runs one thread per grid cell (and one past the
+    /// last), rather than one per particle.
+    pub const fn over_cells(self) -> bool {
+        matches!(self, Stage::Ranges)
+    }
+}
+
+const fn labels<const N: usize>(stages: [Stage; N]) -> [&'static str; N] {
+    let mut out = [""; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = stages[i].label();
+        i += 1;
+    }
+    out
+}
+
+/// The labels of [`Stage::WCSPH`], in order.
+pub const STAGES: [&str; 7] = labels(Stage::WCSPH);
+/// The labels of [`Stage::DFSPH`], in order.
+pub const DFSPH_STAGES: [&str; 10] = labels(Stage::DFSPH);

@@ -1,0 +1,159 @@
+//! Checks on what a caller hands the fluid (GPU and CPU twin alike) and on
+//! what the device can hold: a bad value is named and refused before any
+//! buffer changes.
+
+use glam::Vec3;
+
+use crate::gpu_types::MAX_NEIGHBOURS;
+use crate::{
+    Collider, DerivedParams, FluidError, FluidParams, MAX_COLLIDERS, Particle, Pointer, Solver,
+    sort,
+};
+
+/// Storage buffers bound by the sph and dfsph passes (`shaders/sph/common.wgsl`,
+/// `shaders/dfsph/common.wgsl`); the solver's control passes bind one more.
+pub(crate) const STORAGE_BINDINGS: u32 = 15;
+
+/// Checks the input particles: finite and inside the container.
+pub(crate) fn validate_particles(
+    params: &FluidParams,
+    particles: &[Particle],
+) -> Result<(), FluidError> {
+    if particles.is_empty() {
+        return Err(FluidError::NoParticles);
+    }
+    for (index, p) in particles.iter().enumerate() {
+        if !(p.position.is_finite() && p.velocity.is_finite()) {
+            return Err(FluidError::InvalidParticle {
+                index,
+                reason: "position and velocity must be finite".into(),
+            });
+        }
+        if !params.container.contains(p.position) {
+            return Err(FluidError::InvalidParticle {
+                index,
+                reason: format!("position {} is outside the container", p.position),
+            });
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn validate_colliders(colliders: &[Collider]) -> Result<(), FluidError> {
+    if colliders.len() > MAX_COLLIDERS {
+        return Err(FluidError::TooManyColliders {
+            count: colliders.len(),
+            max: MAX_COLLIDERS,
+        });
+    }
+    colliders
+        .iter()
+        .enumerate()
+        .try_for_each(|(i, c)| c.validate(i))
+}
+
+pub(crate) fn validate_pointer(pointer: &Option<Pointer>) -> Result<(), FluidError> {
+    if let Some(p) = pointer {
+        let ok = p.origin.is_finite()
+            && p.direction.is_finite()
+            && p.direction.length() > 1e-6
+            && p.radius.is_finite()
+            && p.radius >= 0.0
+            && p.strength.is_finite()
+            && p.strength.abs() <= 1e4;
+        if !ok {
+            return Err(FluidError::InvalidParameter {
+                name: "pointer",
+                value: format!("{p:?}"),
+                allowed: "finite origin, non-zero direction, radius >= 0, |strength| <= 10000 m/s²",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// External forces: none (cleared), or one finite force per particle.
+pub(crate) fn validate_forces(forces: &[Vec3], expected: usize) -> Result<(), FluidError> {
+    if forces.is_empty() {
+        return Ok(());
+    }
+    if forces.len() != expected {
+        return Err(FluidError::ForceCountMismatch {
+            count: forces.len(),
+            expected,
+        });
+    }
+    match forces.iter().position(|f| !f.is_finite()) {
+        Some(index) => Err(FluidError::InvalidParticle {
+            index,
+            reason: "external force must be finite".into(),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The most particles this device can hold.
+pub fn max_particles(limits: &wgpu::Limits) -> usize {
+    max_particles_for(limits, Solver::Wcsph)
+}
+
+/// The most particles this device can hold with `solver` (DFSPH's
+/// neighbour lists take 4 (1 + 64) bytes a particle).
+pub fn max_particles_for(limits: &wgpu::Limits, solver: Solver) -> usize {
+    let bytes = match solver {
+        Solver::Wcsph => 16,
+        Solver::Dfsph => 4 * (1 + MAX_NEIGHBOURS as u64),
+    };
+    let per_buffer = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+        / bytes;
+    (per_buffer as usize).min(sort::MAX_LEN as usize)
+}
+
+fn check_limit(limit: &'static str, needed: u64, available: u64) -> Result<(), FluidError> {
+    if available < needed {
+        return Err(FluidError::DeviceLimit {
+            limit,
+            needed,
+            available,
+        });
+    }
+    Ok(())
+}
+
+/// Whether a fluid of `count` particles with `params` fits the device.
+pub(crate) fn check_device(
+    limits: &wgpu::Limits,
+    params: &FluidParams,
+    derived: &DerivedParams,
+    count: usize,
+) -> Result<(), FluidError> {
+    let max = max_particles_for(limits, params.solver);
+    if count > max {
+        return Err(FluidError::TooManyParticles { count, max });
+    }
+    check_limit(
+        "max_storage_buffers_per_shader_stage",
+        STORAGE_BINDINGS as u64 + 1,
+        limits.max_storage_buffers_per_shader_stage as u64,
+    )?;
+    check_limit(
+        "max_compute_invocations_per_workgroup",
+        256,
+        limits.max_compute_invocations_per_workgroup as u64,
+    )?;
+    check_limit(
+        "max_storage_buffer_binding_size",
+        4 * (derived.num_cells() as u64 + 1),
+        limits.max_storage_buffer_binding_size,
+    )?;
+    if params.solver == Solver::Dfsph {
+        check_limit(
+            "max_storage_buffer_binding_size",
+            4 * count as u64 * (1 + MAX_NEIGHBOURS as u64),
+            limits.max_storage_buffer_binding_size,
+        )?;
+    }
+    Ok(())
+}
