@@ -95,7 +95,7 @@ fn every_shipped_level_parses_and_builds_a_scene() {
 #[test]
 fn resolve_by_name_with_or_without_extension_or_path() {
     let p = resolve_level("dam_break").unwrap();
-    assert!(p.ends_with("dam_break.ron"), "{}", p.display());
+    assert_eq!(p, level::builtin_path("dam_break"));
     assert_eq!(resolve_level("dam_break.ron").unwrap(), p);
     let good = temp_level("good.ron", GOOD);
     assert_eq!(resolve_level(good.to_str().unwrap()).unwrap(), good);
@@ -108,6 +108,27 @@ fn resolve_by_name_with_or_without_extension_or_path() {
         onde_sph::FluidParams::default().particle_spacing
     );
     assert_eq!(l.particle_count(), 1000);
+}
+
+/// Every file of `levels/` is shipped in the binary, as it is on disk.
+#[test]
+fn the_embedded_levels_are_the_files_of_levels() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("levels");
+    let mut on_disk: Vec<(String, String)> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .map(|p| {
+            let name = p.file_stem().unwrap().to_str().unwrap().to_string();
+            (name, std::fs::read_to_string(&p).unwrap())
+        })
+        .collect();
+    on_disk.sort();
+    let embedded: Vec<(String, String)> = level::BUILTIN_LEVELS
+        .iter()
+        .map(|(n, t)| (n.to_string(), t.to_string()))
+        .collect();
+    assert_eq!(embedded, on_disk);
 }
 
 #[test]

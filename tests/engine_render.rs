@@ -103,38 +103,57 @@ fn a_non_multiple_of_64_width_and_hundreds_of_entities_render() {
     let gpu = gpu();
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT);
     let mut g = game("pool");
-    // 400 extra entities: every one gets its own draw call and uniform slot
+    // 400 extra entities, each its own draw call and uniform slot: small
+    // red balls in a 20 × 20 grid across the view, 1.5 m in front of the
+    // camera and clear of each other, so each one must show at its own place
+    const SIZE: (u32, u32) = (250, 200);
     let template = g.scene.entities[g.scene.find("buoy").unwrap().0].clone();
+    // nothing else red in the view
+    g.scene
+        .entities
+        .retain(|e| e.color.x < e.color.y + 0.3 || e.color.x < e.color.z + 0.3);
+    let mut spots = Vec::new();
     for i in 0..400 {
+        let (col, row) = ((i % 20) as f32, (i / 20) as f32);
+        let px = glam::Vec2::new(8.5 + col * 12.0, 6.5 + row * 9.5);
+        let ray = g.camera.ray_from_screen(px.x, px.y, SIZE.0, SIZE.1);
         let mut e = template.clone();
         e.name = format!("ball {i}");
-        e.position = Vec3::new(
-            (i % 20) as f32 * 0.3 - 3.0,
-            2.5,
-            -(i / 20) as f32 * 0.3 - 2.0,
-        );
+        e.mesh = onde_engine::MeshKind::Sphere { radius: 0.012 };
+        e.color = Vec3::new(1.0, 0.0, 0.0);
+        e.position = ray.origin + ray.dir * 1.5;
+        e.prev_position = e.position;
         g.scene.entities.push(e);
+        spots.push(px);
     }
-    let img = render_game(
-        &gpu.device,
-        &gpu.queue,
-        &mut renderer,
-        &mut g,
-        1,
-        (250, 130),
-    )
-    .unwrap();
-    assert_eq!(img.dimensions(), (250, 130));
-    // the last ball landed where it projects
-    let last = g.scene.entities.last().unwrap().position;
-    if let Some(p) = g.camera.world_to_screen(last, 250, 130)
-        && p.x >= 0.0
-        && p.y >= 0.0
-        && p.x < 250.0
-        && p.y < 130.0
-    {
-        let [r, gr, b] = pixel(&img, p);
-        assert!(r > gr + 0.2 && r > b + 0.2, "ball 399 at {p}: {r} {gr} {b}");
+    let img = render_game(&gpu.device, &gpu.queue, &mut renderer, &mut g, 1, SIZE).unwrap();
+    assert_eq!(img.dimensions(), SIZE);
+    for (i, p) in spots.iter().enumerate() {
+        let at = g
+            .camera
+            .world_to_screen(
+                g.scene.entities[g.scene.entities.len() - 400 + i].position,
+                SIZE.0,
+                SIZE.1,
+            )
+            .unwrap();
+        assert!(
+            (at - *p).length() < 0.5,
+            "ball {i} projects to {at}, not {p}"
+        );
+        // red at its spot (a pixel of the 3 × 3 around it: the sun's
+        // highlight whitens a sphere's centre where it faces the light)
+        let red = (-1..=1)
+            .flat_map(|dx| (-1..=1).map(move |dy| glam::Vec2::new(dx as f32, dy as f32)))
+            .map(|d| pixel(&img, *p + d))
+            .any(|[r, gr, b]| r > gr + 0.3 && r > b + 0.3);
+        assert!(red, "ball {i} not drawn at {p}: {:?}", pixel(&img, *p));
+        // and a few pixels beside it is not the ball: the balls are apart
+        let [r2, g2, b2] = pixel(&img, *p + glam::Vec2::new(5.0, 0.0));
+        assert!(
+            !(r2 > g2 + 0.3 && r2 > b2 + 0.3),
+            "ball {i} is wider than its spot"
+        );
     }
 }
 

@@ -358,7 +358,7 @@ fn unwritable_export_folder_fails_before_anything_is_written() {
         size: SizeOptions::default(),
     };
     let err = run_headless(&g.device, &g.queue, &mut fluid, &opts, |_| {}).unwrap_err();
-    assert!(err.to_string().contains("export folder"), "{err}");
+    assert!(err.to_string().contains("--export-dir"), "{err}");
     assert!(!stats.exists() && !stats.with_extension("jsonl.part").exists());
     assert_eq!(fluid.time(), 0.0, "the fluid ran anyway");
 }

@@ -8,6 +8,12 @@ use onde_sph::sort::RadixSort;
 use wgpu::util::DeviceExt;
 
 fn gpu_sort(keys: &[u32], bits: u32) -> (Vec<u32>, Vec<u32>) {
+    let mut sorter = RadixSort::new(&gpu().device, keys.len() as u32);
+    sort_with(&mut sorter, keys, bits)
+}
+
+/// Sorts `keys` with an existing sorter (of at least their length).
+fn sort_with(sorter: &mut RadixSort, keys: &[u32], bits: u32) -> (Vec<u32>, Vec<u32>) {
     let g = gpu();
     let n = keys.len() as u32;
     let vals: Vec<u32> = (0..n).collect();
@@ -29,7 +35,6 @@ fn gpu_sort(keys: &[u32], bits: u32) -> (Vec<u32>, Vec<u32>) {
             contents: bytemuck::cast_slice(&pad(&vals)),
             usage,
         });
-    let mut sorter = RadixSort::new(&g.device, n);
     sorter.prepare(&g.queue, n, bits);
     let binding = sorter.bind(&g.device, &kb, &vb);
     let mut enc = g.device.create_command_encoder(&Default::default());
@@ -85,10 +90,13 @@ fn heavily_duplicated_keys() {
 
 #[test]
 fn only_the_bits_in_use() {
-    // 13 bits: an odd number of 4-bit passes, which ends in the scratch buffers
+    // 13 bits take four 4-bit passes (even: the pairs end where they
+    // began); 4 and 12 bits take one and three (odd: they end in the
+    // scratch buffers and are copied back)
     for (i, n) in [1000usize, 65_537].into_iter().enumerate() {
         check(n, 13, 1 << 13, 200 + i as u64);
         check(n, 4, 16, 300 + i as u64);
+        check(n, 12, 1 << 12, 350 + i as u64);
     }
 }
 
@@ -108,5 +116,33 @@ fn already_sorted_and_reversed() {
         let (k, v) = gpu_sort(&keys, 17);
         let (rk, rv) = reference(&keys);
         assert_eq!((k, v), (rk, rv));
+    }
+}
+
+/// The edges of a 1 024-pair tile, with 24-bit keys (six passes).
+#[test]
+fn tile_edges_with_24_bit_keys() {
+    for (i, n) in [1023usize, 1024, 1025].into_iter().enumerate() {
+        check(n, 24, 1 << 24, 400 + i as u64);
+    }
+}
+
+/// More than 4 096 tiles: the scan's tile counts span several of its
+/// rounds (three passes, odd).
+#[test]
+fn more_than_4096_tiles() {
+    check(4096 * 1024 + 3, 12, 1 << 12, 500);
+}
+
+/// A sorter made for many pairs, then prepared for fewer: the second sort
+/// reads and writes only its own pairs.
+#[test]
+fn a_sorter_reused_with_a_smaller_n() {
+    let mut sorter = RadixSort::new(&gpu().device, 100_000);
+    let mut rng = Rng(600);
+    for n in [100_000usize, 3_000, 1_025] {
+        let keys: Vec<u32> = (0..n).map(|_| rng.next_u32() & 0xffff).collect();
+        let (k, v) = sort_with(&mut sorter, &keys, 16);
+        assert_eq!((k, v), reference(&keys), "n = {n} after a larger sort");
     }
 }

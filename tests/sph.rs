@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Rng, assert_field_matches, assert_sane, gpu, jitter};
+use common::{Rng, assert_each_matches, assert_field_matches, assert_sane, gpu, jitter};
 use glam::Vec3;
 use onde_sph::cpu::{self, CpuFluid};
 use onde_sph::setup::fill_box;
@@ -102,6 +102,50 @@ fn one_step_matches_cpu_twin_stage_by_stage() {
     for (i, (a, b)) in gp.iter().zip(cpu_fluid.particles()).enumerate() {
         assert!((a.position - b.position).length() < 1e-6, "position {i}");
         assert!((a.velocity - b.velocity).length() < 1e-4, "velocity {i}");
+    }
+}
+
+/// Each force term against the twin on its own scale: pressure alone (no
+/// viscosity, no gravity), then viscosity alone (the least stiffness the
+/// parameters allow, no gravity). Every particle's acceleration within
+/// 0.1 % of the twin's (plus 1e-6 of the largest, for near-cancelling
+/// sums): float sums in another order differ by ~1e-6 relative, so a 1 %
+/// error in either term, in the WGSL alone, fails.
+#[test]
+fn each_force_term_matches_the_twin_on_its_own_scale() {
+    let (base, particles) = small_dam(3000, 7);
+    let configs = [
+        (
+            "pressure",
+            FluidParams {
+                viscosity: 0.0,
+                gravity: Vec3::ZERO,
+                ..base
+            },
+        ),
+        (
+            "viscosity",
+            FluidParams {
+                stiffness: 1e-3,
+                viscosity: 2.0,
+                gravity: Vec3::ZERO,
+                ..base
+            },
+        ),
+    ];
+    for (what, params) in configs {
+        let mut gpu_fluid = new_fluid(params, &particles);
+        let mut cpu_fluid = CpuFluid::new(params, &particles).unwrap();
+        run(&mut gpu_fluid, 1);
+        cpu_fluid.step(cpu_fluid.derived().max_dt);
+        let g = gpu_fluid.read_debug().unwrap();
+        assert_each_matches(
+            what,
+            &g.sorted_accel,
+            &cpu_fluid.stages.sorted_accel,
+            1e-3,
+            1e-6,
+        );
     }
 }
 
@@ -403,4 +447,22 @@ fn dam_break_runs_2000_steps() {
         "front only at {front} m after {} s",
         fluid.time()
     );
+}
+
+/// `assert_sane` itself: a fluid pinned against the walls (what the box's
+/// clamp makes of an explosion) fails it, though nothing is NaN or outside.
+#[test]
+#[should_panic(expected = "pinned against the container")]
+fn a_fluid_pinned_to_the_walls_is_not_sane() {
+    let params = wcsph_defaults();
+    let c = params.container;
+    let ps: Vec<ParticleState> = (0..100)
+        .map(|i| ParticleState {
+            position: Vec3::new(if i % 2 == 0 { c.min.x } else { c.max.x }, 0.5, 0.4),
+            velocity: Vec3::ZERO,
+            density: 1000.0,
+            pressure: 0.0,
+        })
+        .collect();
+    assert_sane(&params, &ps);
 }

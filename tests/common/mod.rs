@@ -53,7 +53,11 @@ pub fn jitter(particles: &mut [Particle], rng: &mut Rng, pos: f32, vel: f32) {
     }
 }
 
-/// No NaN, nothing outside the container.
+/// No NaN, nothing outside the container, and not blown up: the box's
+/// clamp keeps a fluid that exploded inside the container, pinned against
+/// its faces, where a healthy one is held about s/2 off by the walls'
+/// pressure. At most 10 % may touch a face (a splash against a wall does
+/// briefly; an explosion puts most of the fluid there).
 pub fn assert_sane(params: &FluidParams, ps: &[ParticleState]) {
     for (i, p) in ps.iter().enumerate() {
         assert!(
@@ -65,6 +69,17 @@ pub fn assert_sane(params: &FluidParams, ps: &[ParticleState]) {
             "particle {i} escaped: {p:?}"
         );
     }
+    let eps = 1e-4 * params.particle_spacing;
+    let (lo, hi) = (params.container.min, params.container.max);
+    let pinned = ps
+        .iter()
+        .filter(|p| (p.position - lo).min_element() < eps || (hi - p.position).min_element() < eps)
+        .count();
+    assert!(
+        pinned * 10 <= ps.len(),
+        "{pinned} of {} particles are pinned against the container: the fluid blew up",
+        ps.len()
+    );
 }
 
 /// Every GPU vector (xyz of a `vec4`) within `rel` times the largest of the
@@ -80,4 +95,29 @@ pub fn assert_field_matches(what: &str, gpu: &[[f32; 4]], cpu: &[Vec3], rel: f32
         );
     }
     scale
+}
+
+/// Every GPU vector within `rel` of the CPU twin's own length, plus
+/// `floor` times the field's largest (for vectors that nearly cancel): a
+/// `rel` error in any one particle's value fails, however small it is
+/// beside the largest.
+pub fn assert_each_matches(what: &str, gpu: &[[f32; 4]], cpu: &[Vec3], rel: f32, floor: f32) {
+    assert_eq!(gpu.len(), cpu.len(), "{what}: lengths");
+    let scale = cpu.iter().map(|v| v.length()).fold(0.0, f32::max);
+    let mut checked = 0;
+    for (i, (g, c)) in gpu.iter().zip(cpu).enumerate() {
+        let g = Vec3::new(g[0], g[1], g[2]);
+        let bound = rel * c.length() + floor * scale;
+        assert!(
+            (g - *c).length() <= bound,
+            "{what} {i}: GPU {g} vs CPU {c} (bound {bound}, scale {scale})"
+        );
+        checked += (c.length() > 10.0 * floor / rel * scale) as usize;
+    }
+    // the relative bound must be what binds for most particles
+    assert!(
+        checked * 2 > cpu.len(),
+        "{what}: only {checked} of {} particles were held to the relative bound",
+        cpu.len()
+    );
 }

@@ -12,7 +12,8 @@ use std::process::ExitCode;
 use anyhow::Context as _;
 use clap::Parser;
 use onde_engine::fluid::{ColorMode, Controls, SizeOptions, SphHook, build_fluid};
-use onde_engine::headless::{HeadlessOptions, run_headless};
+use onde_engine::headless::{HeadlessOptions, check_outputs, run_headless};
+use onde_engine::level::{MAX_LEVEL_PARTICLES, shown};
 use onde_engine::{AppOptions, DEFAULT_LEVEL, Scene, load_level, resolve_level};
 
 #[derive(Parser, Debug)]
@@ -22,9 +23,15 @@ use onde_engine::{AppOptions, DEFAULT_LEVEL, Scene, load_level, resolve_level};
     about = "Onde: real-time SPH fluid you can walk through and push around"
 )]
 struct Cli {
-    /// Level name in levels/ (see the list printed for an unknown name) or a path to a .ron file.
+    /// Level name (see --list-levels) or a path to a .ron file.
     #[arg(long, short, default_value = DEFAULT_LEVEL)]
     level: String,
+    /// A folder of .ron levels that add to the shipped ones or replace them by name (repeatable; after ONDE_LEVELS).
+    #[arg(long, value_name = "DIR")]
+    levels_dir: Vec<PathBuf>,
+    /// Print the levels, each with where it comes from, and exit.
+    #[arg(long)]
+    list_levels: bool,
     /// Render this many frames offscreen (1/60 s each) and write the last with --screenshot.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     frames: Option<u32>,
@@ -34,11 +41,11 @@ struct Cli {
     /// With --screenshot: write every K-th frame (FILE_000020.png, ...) instead of the last.
     #[arg(long, requires = "screenshot", value_parser = clap::value_parser!(u32).range(1..))]
     sequence_every: Option<u32>,
-    /// Width in pixels (window or screenshot).
-    #[arg(long, default_value_t = 1280)]
+    /// Width in pixels (window or screenshot), at most the adapter's largest texture.
+    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(1..=MAX_SIZE))]
     width: u32,
-    /// Height in pixels (window or screenshot).
-    #[arg(long, default_value_t = 720)]
+    /// Height in pixels (window or screenshot), at most the adapter's largest texture.
+    #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..=MAX_SIZE))]
     height: u32,
     /// Present as fast as possible instead of waiting for vertical sync.
     #[arg(long)]
@@ -46,12 +53,18 @@ struct Cli {
     /// Quit after this many frames (windowed smoke tests).
     #[arg(long, hide = true)]
     exit_after: Option<u64>,
-    /// About this many particles (the spacing follows); default: the level's spacing.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16_000_000))]
+    /// About this many particles (the spacing follows), 1 000 to 2 000 000; default: the level's spacing.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(MIN_PARTICLES..=MAX_LEVEL_PARTICLES as i64))]
     particles: Option<u32>,
-    /// Run the simulation only, no window, at 1/60 s per frame (needs --frames).
-    #[arg(long, requires = "frames", conflicts_with = "screenshot")]
+    /// Run the simulation only, no window, at 1/60 s per frame (needs --frames, or --soak).
+    #[arg(long, conflicts_with = "screenshot")]
     headless: bool,
+    /// With --headless: run every level for --soak-substeps sub-steps, checking for NaN, escapes and compression.
+    #[arg(long, requires = "headless", conflicts_with_all = ["frames", "export_dir", "stats"])]
+    soak: bool,
+    /// With --soak: sub-steps per level.
+    #[arg(long, default_value_t = 100_000, requires = "soak", value_parser = clap::value_parser!(u64).range(1..))]
+    soak_substeps: u64,
     /// With --headless: write a PLY file every --export-every frames into this folder.
     #[arg(long, requires = "headless")]
     export_dir: Option<PathBuf>,
@@ -76,12 +89,42 @@ fn parse_color(name: &str) -> Result<ColorMode, String> {
         })
 }
 
+/// The largest image side any adapter is asked for (wgpu's guaranteed
+/// minimum is 8 192; the adapter's own limit is checked once it is open).
+const MAX_SIZE: i64 = 16_384;
+/// The fewest particles `--particles` asks for: below, a level's blocks are
+/// a handful of particles, not a fluid.
+const MIN_PARTICLES: i64 = 1_000;
+
 fn main() -> ExitCode {
     env_logger::Builder::from_env(
         env_logger::Env::default().default_filter_or("info,wgpu_core=warn,wgpu_hal=warn,naga=warn"),
     )
     .init();
+    // Ctrl-C or SIGTERM: no temporary file stays behind (finished files
+    // were renamed into place and stay)
+    if let Err(e) = ctrlc::set_handler(|| {
+        onde_sph::output::remove_pending();
+        eprintln!("interrupted");
+        std::process::exit(130);
+    }) {
+        log::warn!("cannot catch Ctrl-C: {e}");
+    }
     let cli = Cli::parse();
+    if cli.headless && !cli.soak && cli.frames.is_none() {
+        use clap::CommandFactory;
+        Cli::command()
+            .error(
+                clap::error::ErrorKind::MissingRequiredArgument,
+                "--headless needs --frames N (or --soak)",
+            )
+            .exit();
+    }
+    onde_engine::level::set_level_dirs(cli.levels_dir.clone());
+    if cli.list_levels {
+        list_levels();
+        return ExitCode::SUCCESS;
+    }
     let path = match resolve_level(&cli.level) {
         Ok(p) => p,
         Err(e) => {
@@ -99,10 +142,25 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
-    if cli.width == 0 || cli.height == 0 {
-        anyhow::bail!("--width and --height must be at least 1");
+/// `--list-levels`: name, then where the level comes from.
+fn list_levels() {
+    for e in onde_engine::level::level_entries() {
+        let origin = if e.is_builtin() {
+            "shipped (built in)".to_string()
+        } else if e.overrides_builtin {
+            format!("{} (replaces the shipped one)", printable_path(&e.path))
+        } else {
+            printable_path(&e.path)
+        };
+        println!("{}\t{origin}", onde_engine::level::printable(&e.name));
     }
+}
+
+fn printable_path(p: &std::path::Path) -> String {
+    onde_engine::level::shown(p)
+}
+
+fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
     let size = (cli.width, cli.height);
     let controls = Controls {
         size: SizeOptions {
@@ -111,6 +169,9 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
         color_mode: cli.color,
         ..Controls::default()
     };
+    if cli.soak {
+        return soak(&cli, controls.size);
+    }
     if cli.headless {
         return headless(&cli, &path, controls.size);
     }
@@ -133,7 +194,7 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
     if let Some(out) = &cli.screenshot {
         let frames = cli.frames.unwrap_or(1);
         onde_engine::render_to_png(&path, frames, out, size, Box::new(SphHook::new(controls)))
-            .with_context(|| format!("rendering {} to {}", path.display(), out.display()))?;
+            .with_context(|| format!("rendering {} to {}", shown(&path), shown(out)))?;
         println!(
             "wrote {} ({}x{}, {frames} frames)",
             out.display(),
@@ -152,14 +213,73 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
     onde_engine::run(options)
 }
 
+/// `--headless --soak`: every level for `--soak-substeps` sub-steps, one
+/// summary line each; fails if any level went unsound.
+fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
+    let gpu = onde_sph::device::headless()?;
+    eprintln!("soak on {}", gpu.describe());
+    let mut failed = Vec::new();
+    for entry in onde_engine::level::level_entries() {
+        let level = load_level(&entry.path)?;
+        let scene = Scene::from_level(&level);
+        let mut fluid = build_fluid(&gpu.device, &gpu.queue, &level, &scene, size)
+            .with_context(|| format!("building the fluid of {}", shown(&entry.path)))?;
+        let bar = indicatif::ProgressBar::new(cli.soak_substeps);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{prefix} {bar:30} {pos}/{len} sub-steps, {msg} [{elapsed} < {eta}]",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar.set_prefix(entry.name.clone());
+        let summary = onde_engine::headless::soak(
+            &gpu.device,
+            &gpu.queue,
+            &mut fluid,
+            &level.name,
+            cli.soak_substeps,
+            60,
+            |s| {
+                bar.set_position(s.substeps);
+                bar.set_message(format!(
+                    "t = {:.1} s, NaN {}, escaped {}",
+                    s.simulated, s.nan, s.escaped
+                ));
+            },
+        )?;
+        bar.finish_and_clear();
+        println!("{summary}");
+        if !summary.sound() {
+            failed.push(entry.name);
+        }
+    }
+    anyhow::ensure!(failed.is_empty(), "soak failed for {}", failed.join(", "));
+    Ok(())
+}
+
 /// `--headless`: the fluid alone, with a progress bar and a closing summary.
 fn headless(cli: &Cli, path: &std::path::Path, size: SizeOptions) -> anyhow::Result<()> {
+    let frames = cli.frames.unwrap_or(1);
+    let opts = HeadlessOptions {
+        frames,
+        frame_dt: 1.0 / 60.0,
+        export_dir: cli.export_dir.clone(),
+        export_every: cli.export_every,
+        stats: cli.stats.clone(),
+        size,
+    };
+    // outputs are checked before the device opens and the fluid is built
+    check_outputs(&opts)?;
     let level = load_level(path)?;
     let scene = Scene::from_level(&level);
     let gpu = onde_sph::device::headless()?;
-    let mut fluid = build_fluid(&gpu.device, &gpu.queue, &level, &scene, size)
-        .with_context(|| format!("building the fluid of {}", path.display()))?;
-    let frames = cli.frames.unwrap_or(1);
+    let mut fluid =
+        build_fluid(&gpu.device, &gpu.queue, &level, &scene, size).with_context(|| {
+            let asked = cli
+                .particles
+                .map_or(String::new(), |n| format!(" with --particles {n}"));
+            format!("building the fluid of {}{asked}", shown(path))
+        })?;
     eprintln!(
         "{}: {} particles on {}",
         level.name,
@@ -173,14 +293,6 @@ fn headless(cli: &Cli, path: &std::path::Path, size: SizeOptions) -> anyhow::Res
         )
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let opts = HeadlessOptions {
-        frames,
-        frame_dt: 1.0 / 60.0,
-        export_dir: cli.export_dir.clone(),
-        export_every: cli.export_every,
-        stats: cli.stats.clone(),
-        size,
-    };
     let result = run_headless(&gpu.device, &gpu.queue, &mut fluid, &opts, |f| {
         bar.set_message(format!("t = {:.2} s", f.time));
         bar.inc(1);

@@ -53,7 +53,7 @@ fn unwritable_export_folder_fails_and_writes_nothing() {
         "--level",
         "pool",
         "--particles",
-        "500",
+        "1000",
         "--frames",
         "3",
         "--export-dir",
@@ -62,7 +62,7 @@ fn unwritable_export_folder_fails_and_writes_nothing() {
         stats.to_str().unwrap(),
     ]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("export folder"), "{err}");
+    assert!(err.contains("--export-dir"), "{err}");
     assert!(!stats.exists());
 }
 
@@ -76,7 +76,7 @@ fn headless_run_writes_stats_and_a_summary() {
         "--level",
         "canal",
         "--particles",
-        "500",
+        "1000",
         "--frames",
         "4",
         "--export-dir",

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use onde_sph::export::{Summary, write_ply_file};
+use onde_sph::output::OutputPath;
 use onde_sph::{Fluid, FluidError, SolverStats};
 
 use crate::fluid::SizeOptions;
@@ -115,20 +116,21 @@ impl std::fmt::Display for RunSummary {
 pub enum HeadlessError {
     #[error("{0}")]
     Fluid(#[from] FluidError),
-    #[error("export folder {path}: {source}")]
+    #[error("--export-dir {}: {error}", path.display())]
     ExportDir {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
-    #[error("stats file {path}: {source}")]
+    #[error("--stats: {error}")]
     Stats {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
-    #[error("writing {path}: {source}")]
+    /// `error` names the file.
+    #[error("writing a PLY file: {error}")]
     Export {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
     #[error("--export-every must be at least 1")]
     ExportEvery,
@@ -138,9 +140,9 @@ pub enum HeadlessError {
 
 /// Checks the export folder can be written, before any work.
 fn prepare_dir(dir: &Path) -> Result<(), HeadlessError> {
-    let err = |source| HeadlessError::ExportDir {
+    let err = |error| HeadlessError::ExportDir {
         path: dir.to_path_buf(),
-        source,
+        error,
     };
     std::fs::create_dir_all(dir).map_err(err)?;
     let probe = dir.join(".onde-write-test");
@@ -148,9 +150,63 @@ fn prepare_dir(dir: &Path) -> Result<(), HeadlessError> {
     std::fs::remove_file(&probe).map_err(err)
 }
 
-/// Runs `fluid` for `opts.frames` frames; `on_frame` sees every frame.
-/// The stats file is written under a temporary name and renamed at the
-/// end, so a failed run leaves no partial file.
+/// Checks, before any work, that the run can write what it is asked to:
+/// the export folder (made if missing) and the stats file's path.
+pub fn check_outputs(opts: &HeadlessOptions) -> Result<(), HeadlessError> {
+    if let Some(dir) = &opts.export_dir {
+        if opts.export_every == 0 {
+            return Err(HeadlessError::ExportEvery);
+        }
+        prepare_dir(dir)?;
+    }
+    if let Some(path) = &opts.stats {
+        OutputPath::check(path).map_err(|error| HeadlessError::Stats {
+            path: path.clone(),
+            error,
+        })?;
+    }
+    Ok(())
+}
+
+/// Simulates `frame_dt` seconds: one `step`, or more where the sub-step
+/// cap stops a step short (each capped step's statistics are waited for,
+/// since they set the next one's time step). Returns the sub-steps taken;
+/// the statistics of all but the last step are added to `summary`.
+fn step_frame(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    fluid: &mut Fluid,
+    frame_dt: f32,
+    summary: &mut RunSummary,
+) -> u32 {
+    let mut left = frame_dt;
+    let mut substeps = 0;
+    loop {
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("headless frame"),
+        });
+        let report = fluid.step(&mut encoder, left);
+        queue.submit([encoder.finish()]);
+        fluid.fetch_timings();
+        substeps += report.substeps;
+        summary.substeps += report.substeps as u64;
+        left -= report.simulated;
+        // round-off leaves a sliver; a frame never needs a step for it
+        if report.substeps == 0 || left <= 1e-4 * frame_dt {
+            return substeps;
+        }
+        let _ = device.poll(wgpu::PollType::wait_indefinitely());
+        if let Some(v) = fluid.solver_stats() {
+            summary.iterations[0] += v.iterations[0] as u64;
+            summary.iterations[1] += v.iterations[1] as u64;
+        }
+    }
+}
+
+/// Runs `fluid` for `opts.frames` frames of `opts.frame_dt` simulated
+/// seconds each (a frame takes as many `step`s as the sub-step cap needs);
+/// `on_frame` sees every frame. The stats file is written safely
+/// ([`onde_sph::output`]): a failed run leaves no partial file.
 pub fn run_headless(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -158,21 +214,20 @@ pub fn run_headless(
     opts: &HeadlessOptions,
     mut on_frame: impl FnMut(&FrameStats),
 ) -> Result<RunSummary, HeadlessError> {
-    if let Some(dir) = &opts.export_dir {
-        if opts.export_every == 0 {
-            return Err(HeadlessError::ExportEvery);
-        }
-        prepare_dir(dir)?;
-    }
-    let stats_tmp = opts.stats.as_ref().map(|p| p.with_extension("jsonl.part"));
-    let mut stats = match (&opts.stats, &stats_tmp) {
-        (Some(path), Some(tmp)) => Some(std::io::BufWriter::new(
-            std::fs::File::create(tmp).map_err(|source| HeadlessError::Stats {
-                path: path.clone(),
-                source,
-            })?,
-        )),
-        _ => None,
+    check_outputs(opts)?;
+    let stats_err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |error| HeadlessError::Stats { path, error }
+    };
+    // checked and opened before any work; a regular file appears only
+    // when the run completes
+    let mut stats = match &opts.stats {
+        Some(path) => Some(
+            OutputPath::check(path)
+                .and_then(|out| out.create())
+                .map_err(stats_err(path))?,
+        ),
+        None => None,
     };
     let result = (|| {
         let params = *fluid.params();
@@ -185,16 +240,10 @@ pub fn run_headless(
         let mut error_sum = 0.0;
         for frame in 1..=opts.frames {
             let t = Instant::now();
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("headless frame"),
-            });
-            let report = fluid.step(&mut encoder, opts.frame_dt);
-            queue.submit([encoder.finish()]);
-            fluid.fetch_timings();
+            let substeps = step_frame(device, queue, fluid, opts.frame_dt, &mut summary);
             // the read-back waits for the frame, so its statistics are in
             let particles = fluid.read_particles()?;
             let solver = fluid.solver_stats();
-            summary.substeps += report.substeps as u64;
             if let Some(v) = solver {
                 summary.iterations[0] += v.iterations[0] as u64;
                 summary.iterations[1] += v.iterations[1] as u64;
@@ -209,13 +258,13 @@ pub fn run_headless(
                 time: fluid.time(),
                 summary: s,
                 ms_per_step: ms,
-                substeps: report.substeps,
+                substeps,
                 solver,
             };
             if let (Some(w), Some(path)) = (stats.as_mut(), &opts.stats) {
-                writeln!(w, "{}", line.json()).map_err(|source| HeadlessError::Stats {
+                writeln!(w, "{}", line.json()).map_err(|error| HeadlessError::Stats {
                     path: path.clone(),
-                    source,
+                    error,
                 })?;
             }
             if let Some(dir) = &opts.export_dir
@@ -223,7 +272,7 @@ pub fn run_headless(
             {
                 let path = dir.join(format!("frame_{frame:06}.ply"));
                 write_ply_file(&path, &particles, fluid.time())
-                    .map_err(|source| HeadlessError::Export { path, source })?;
+                    .map_err(|error| HeadlessError::Export { path, error })?;
                 summary.exported += 1;
             }
             error_sum += s.mean_density_error;
@@ -237,23 +286,114 @@ pub fn run_headless(
         summary.mean_density_error = error_sum / opts.frames.max(1) as f64;
         Ok(summary)
     })();
-    match (result, stats, &opts.stats, &stats_tmp) {
-        (Ok(summary), Some(mut w), Some(path), Some(tmp)) => {
-            w.flush()
-                .and_then(|_| std::fs::rename(tmp, path))
-                .map_err(|source| HeadlessError::Stats {
-                    path: path.clone(),
-                    source,
-                })?;
-            Ok(summary)
-        }
-        (result, _, _, tmp) => {
-            if result.is_err()
-                && let Some(tmp) = tmp
-            {
-                let _ = std::fs::remove_file(tmp);
-            }
-            result
-        }
+    let summary = result?;
+    if let (Some(out), Some(path)) = (stats, &opts.stats) {
+        out.commit().map_err(stats_err(path))?;
     }
+    Ok(summary)
+}
+
+/// What a soak run found (`onde --headless --soak`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SoakSummary {
+    pub level: String,
+    pub particles: usize,
+    pub substeps: u64,
+    pub frames: u32,
+    pub simulated: f64,
+    pub wall: f64,
+    /// Particles with a non-finite position or velocity, most at one check.
+    pub nan: usize,
+    /// Finite particles outside the container, most at one check.
+    pub escaped: usize,
+    /// Fewest particles counted finite and inside at one check.
+    pub min_count: usize,
+    /// Worst mean and max compression seen at a check (fractions of ρ0).
+    pub worst_mean_density_error: f64,
+    pub worst_max_density_error: f64,
+    pub checks: u32,
+}
+
+impl SoakSummary {
+    /// Whether the run stayed sound: nothing non-finite, nothing outside,
+    /// every particle counted at every check.
+    pub fn sound(&self) -> bool {
+        self.nan == 0 && self.escaped == 0 && self.min_count == self.particles
+    }
+}
+
+impl std::fmt::Display for SoakSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "soak {}: {} particles, {} sub-steps in {} frames, {:.2} s simulated in {:.0} s wall, {} checks: NaN {}, escaped {}, fewest counted {}, worst density error mean {:.3} % max {:.2} % — {}",
+            crate::level::printable(&self.level),
+            self.particles,
+            self.substeps,
+            self.frames,
+            self.simulated,
+            self.wall,
+            self.checks,
+            self.nan,
+            self.escaped,
+            self.min_count,
+            100.0 * self.worst_mean_density_error,
+            100.0 * self.worst_max_density_error,
+            if self.sound() { "sound" } else { "FAILED" }
+        )
+    }
+}
+
+/// Runs `fluid` in frames of 1/60 s until `substeps` sub-steps have run,
+/// reading the particles back every `check_every` frames (and at the end)
+/// to count the non-finite, the escaped and the rest, and the compression.
+/// `on_check` sees the summary so far.
+pub fn soak(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    fluid: &mut Fluid,
+    level: &str,
+    substeps: u64,
+    check_every: u32,
+    mut on_check: impl FnMut(&SoakSummary),
+) -> Result<SoakSummary, HeadlessError> {
+    let params = *fluid.params();
+    let (mass, container) = (fluid.derived().mass, params.container);
+    let mut s = SoakSummary {
+        level: level.to_string(),
+        particles: fluid.len(),
+        min_count: fluid.len(),
+        ..Default::default()
+    };
+    let start = Instant::now();
+    let mut run = RunSummary::default();
+    while run.substeps < substeps {
+        step_frame(device, queue, fluid, 1.0 / 60.0, &mut run);
+        s.frames += 1;
+        if !s.frames.is_multiple_of(check_every.max(1)) && run.substeps < substeps {
+            continue;
+        }
+        let particles = fluid.read_particles()?;
+        let finite: Vec<_> = particles
+            .iter()
+            .filter(|p| p.position.is_finite() && p.velocity.is_finite())
+            .copied()
+            .collect();
+        let inside = finite
+            .iter()
+            .filter(|p| container.contains(p.position))
+            .count();
+        s.nan = s.nan.max(particles.len() - finite.len());
+        s.escaped = s.escaped.max(finite.len() - inside);
+        s.min_count = s.min_count.min(inside);
+        let d = Summary::of(&finite, mass, params.rest_density);
+        s.worst_mean_density_error = s.worst_mean_density_error.max(d.mean_density_error);
+        s.worst_max_density_error = s.worst_max_density_error.max(d.max_density_error);
+        s.checks += 1;
+        s.substeps = run.substeps;
+        s.simulated = fluid.time();
+        s.wall = start.elapsed().as_secs_f64();
+        on_check(&s);
+    }
+    Ok(s)
 }

@@ -9,6 +9,7 @@ use crate::hook::FluidHook;
 use crate::level::load_level;
 use crate::render::Renderer;
 use crate::render::builders::render_texture;
+use onde_sph::output::OutputPath;
 
 /// Colour format of offscreen targets (sRGB: PNG bytes as they are).
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -131,6 +132,49 @@ pub fn render_game(
     target.read(device)
 }
 
+/// Checks, before any work, that `out` can take a PNG: named `.png` (or
+/// `-`, standard output) in a folder that exists (made if missing), not a
+/// folder itself.
+pub fn png_output(out: &Path) -> anyhow::Result<OutputPath> {
+    let is_png = out
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !is_png && out.as_os_str() != "-" {
+        anyhow::bail!(
+            "{}: screenshots are written as PNG only; name the file .png",
+            out.display()
+        );
+    }
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    Ok(OutputPath::check(out)?)
+}
+
+/// Encodes `image` as PNG into `out`, safely ([`onde_sph::output`]).
+pub fn save_png(image: &image::RgbaImage, out: &OutputPath) -> anyhow::Result<()> {
+    let mut file = out.create()?;
+    image
+        .write_with_encoder(image::codecs::png::PngEncoder::new(&mut file))
+        .with_context(|| format!("encoding {}", out.given.display()))?;
+    file.commit()?;
+    Ok(())
+}
+
+/// Checks that a `size` target fits the device's textures.
+pub fn check_size(device: &wgpu::Device, size: (u32, u32)) -> anyhow::Result<()> {
+    let max = device.limits().max_texture_dimension_2d;
+    for (name, v) in [("--width", size.0), ("--height", size.1)] {
+        if v == 0 || v > max {
+            anyhow::bail!(
+                "{name} {v}: this adapter draws images of 1 to {max} pixels a side (max_texture_dimension_2d)"
+            );
+        }
+    }
+    Ok(())
+}
+
 /// `onde --level L --frames N --screenshot out.png`: opens a headless
 /// device, runs the level `frames` frames with `hook` and writes the last
 /// frame as a PNG.
@@ -141,7 +185,8 @@ pub fn render_to_png(
     size: (u32, u32),
     hook: Box<dyn FluidHook>,
 ) -> anyhow::Result<()> {
-    let (gpu, mut renderer, mut game) = offscreen_game(level_path, hook)?;
+    let output = png_output(out)?;
+    let (gpu, mut renderer, mut game) = offscreen_game(level_path, hook, size)?;
     let image = render_game(
         &gpu.device,
         &gpu.queue,
@@ -150,13 +195,7 @@ pub fn render_to_png(
         frames,
         size,
     )?;
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    }
-    image
-        .save(out)
-        .with_context(|| format!("writing {}", out.display()))?;
-    Ok(())
+    save_png(&image, &output)
 }
 
 /// `--screenshot out.png --sequence-every K`: like [`render_to_png`], but
@@ -170,13 +209,15 @@ pub fn render_sequence(
     hook: Box<dyn FluidHook>,
 ) -> anyhow::Result<Vec<std::path::PathBuf>> {
     anyhow::ensure!(every >= 1, "--sequence-every must be at least 1");
-    let (gpu, mut renderer, mut game) = offscreen_game(level_path, hook)?;
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    }
     let stem = out.file_stem().and_then(|s| s.to_str()).unwrap_or("frame");
+    let name = |k: u32| out.with_file_name(format!("{stem}_{:06}.png", k * every));
+    png_output(out)?;
+    let outputs = (1..=frames / every)
+        .map(|k| png_output(&name(k)))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let (gpu, mut renderer, mut game) = offscreen_game(level_path, hook, size)?;
     let mut written = Vec::new();
-    for k in 1..=frames / every {
+    for output in outputs {
         let image = render_game(
             &gpu.device,
             &gpu.queue,
@@ -185,11 +226,8 @@ pub fn render_sequence(
             every,
             size,
         )?;
-        let path = out.with_file_name(format!("{stem}_{:06}.png", k * every));
-        image
-            .save(&path)
-            .with_context(|| format!("writing {}", path.display()))?;
-        written.push(path);
+        save_png(&image, &output)?;
+        written.push(output.given);
     }
     Ok(written)
 }
@@ -199,10 +237,12 @@ pub fn render_sequence(
 fn offscreen_game(
     level_path: &Path,
     hook: Box<dyn FluidHook>,
+    size: (u32, u32),
 ) -> anyhow::Result<(onde_sph::device::Gpu, Renderer, Game)> {
     let level = load_level(level_path)?;
     let gpu = onde_sph::device::headless()?;
     log::info!("offscreen on {}", gpu.describe());
+    check_size(&gpu.device, size)?;
     gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| {
         log::error!("wgpu: {e}");
     }));

@@ -14,7 +14,7 @@ pub struct Hud {
     pub mode: Mode,
     pub cursor_captured: bool,
     pub level_name: String,
-    /// 1-based position in `levels/` and how many there are.
+    /// 1-based position among the available levels and how many there are.
     pub level_slot: Option<(usize, usize)>,
     pub entities: usize,
     pub highlighted: Option<String>,

@@ -19,11 +19,35 @@ impl Gpu {
     }
 }
 
-/// The backends `ONDE_BACKEND` asks for; an unknown value is an error.
+/// The backends `ONDE_BACKEND` asks for; an unknown value, or one this
+/// system has not (DirectX 12 off Windows, Metal off Apple), is an error.
 pub fn backends_from_env() -> Result<wgpu::Backends, FluidError> {
     let value = std::env::var("ONDE_BACKEND").unwrap_or_default();
-    parse_backends(&value)
+    let backends = parse_backends(&value)?;
+    if (backends & PLATFORM_BACKENDS).is_empty() {
+        return Err(FluidError::InvalidParameter {
+            name: "ONDE_BACKEND",
+            value: value.trim().to_string(),
+            allowed: PLATFORM_ALLOWED,
+        });
+    }
+    Ok(backends)
 }
+
+#[cfg(windows)]
+const PLATFORM_BACKENDS: wgpu::Backends = wgpu::Backends::DX12
+    .union(wgpu::Backends::VULKAN)
+    .union(wgpu::Backends::GL);
+#[cfg(windows)]
+const PLATFORM_ALLOWED: &str = "auto, dx12, vulkan or gl on Windows";
+#[cfg(target_vendor = "apple")]
+const PLATFORM_BACKENDS: wgpu::Backends = wgpu::Backends::METAL.union(wgpu::Backends::GL);
+#[cfg(target_vendor = "apple")]
+const PLATFORM_ALLOWED: &str = "auto, metal or gl on this Apple system";
+#[cfg(not(any(windows, target_vendor = "apple")))]
+const PLATFORM_BACKENDS: wgpu::Backends = wgpu::Backends::VULKAN.union(wgpu::Backends::GL);
+#[cfg(not(any(windows, target_vendor = "apple")))]
+const PLATFORM_ALLOWED: &str = "auto, vulkan or gl on this system (dx12 is Windows only, metal Apple only; without a GPU, install mesa-vulkan-drivers for the software Vulkan driver)";
 
 pub fn parse_backends(value: &str) -> Result<wgpu::Backends, FluidError> {
     Ok(match value.trim().to_ascii_lowercase().as_str() {

@@ -45,16 +45,12 @@ pub fn write_ply(mut out: impl Write, particles: &[ParticleState], time: f64) ->
     out.flush()
 }
 
-/// Writes `path` atomically (temporary file in the same folder, then rename).
+/// Writes `path` safely ([`crate::output`]: a temporary file in the same
+/// folder, then a rename).
 pub fn write_ply_file(path: &Path, particles: &[ParticleState], time: f64) -> io::Result<()> {
-    let tmp = path.with_extension("ply.part");
-    let result = std::fs::File::create(&tmp)
-        .and_then(|f| write_ply(io::BufWriter::new(f), particles, time))
-        .and_then(|_| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let mut out = crate::output::OutputPath::check(path)?.create()?;
+    write_ply(&mut out, particles, time)?;
+    out.commit()
 }
 
 /// Reads back a file written by [`write_ply`]: the particles and the time

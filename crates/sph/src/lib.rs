@@ -15,6 +15,7 @@ pub mod export;
 mod fluid;
 pub mod gpu_types;
 pub mod kernel;
+pub mod output;
 mod params;
 mod particle;
 mod readback;

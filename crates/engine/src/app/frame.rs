@@ -83,7 +83,11 @@ impl App {
                 return;
             }
             wgpu::CurrentSurfaceTexture::Validation => {
-                log::error!("surface texture validation error");
+                static SEEN: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+                let n = SEEN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                if n < 5 || n.is_multiple_of(1000) {
+                    log::error!("surface texture validation error ({} so far)", n + 1);
+                }
                 return;
             }
         };

@@ -35,6 +35,9 @@ pub(super) struct Gfx {
     pub render_scale: f32,
     pub scaled: Option<((u32, u32), wgpu::TextureView)>,
     pub blitter: wgpu::util::TextureBlitter,
+    /// A window size past the adapter's largest texture was clamped (and
+    /// said so, once).
+    clamp_warned: bool,
 }
 
 impl Gfx {
@@ -75,7 +78,15 @@ impl Gfx {
         let info = adapter.get_info();
         log::info!("adapter: {} on {:?}", info.name, info.backend);
         let (device, queue) = onde_sph::device::open_device(&adapter)?;
-        device.on_uncaptured_error(Arc::new(|e| log::error!("wgpu: {e}")));
+        // a broken frame repeats its error every frame: say the first few,
+        // then one line per thousand, not megabytes of log
+        let errors = std::sync::atomic::AtomicU64::new(0);
+        device.on_uncaptured_error(Arc::new(move |e| {
+            let n = errors.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if n < 5 || n.is_multiple_of(1000) {
+                log::error!("wgpu ({} so far): {e}", n + 1);
+            }
+        }));
 
         let caps = surface.get_capabilities(&adapter);
         let format = caps
@@ -88,6 +99,14 @@ impl Gfx {
         let view_format = format.add_srgb_suffix();
         let ui_format = format.remove_srgb_suffix();
         let inner = window.inner_size();
+        let max = device.limits().max_texture_dimension_2d;
+        if inner.width > max || inner.height > max {
+            anyhow::bail!(
+                "the window is {}x{}, larger than this adapter's largest image ({max} pixels a side); give --width and --height of at most {max}",
+                inner.width,
+                inner.height
+            );
+        }
         let config = wgpu::SurfaceConfiguration {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
             format,
@@ -141,6 +160,7 @@ impl Gfx {
             render_scale,
             scaled: None,
             blitter,
+            clamp_warned: false,
         };
         gfx.configure();
         Ok(gfx)
@@ -174,10 +194,26 @@ impl Gfx {
         self.config.width == 0 || self.config.height == 0
     }
 
+    /// Follows the window's size, clamped to the adapter's largest image:
+    /// a larger window is asked back to that size, with one warning.
     pub fn resize(&mut self, size: PhysicalSize<u32>) {
         let max = self.device.limits().max_texture_dimension_2d;
-        self.config.width = size.width.min(max);
-        self.config.height = size.height.min(max);
+        let clamped = PhysicalSize::new(size.width.min(max), size.height.min(max));
+        if clamped != size {
+            if !self.clamp_warned {
+                log::warn!(
+                    "the window asked for {}x{}; this adapter draws at most {max} pixels a side, so it stays at {}x{}",
+                    size.width,
+                    size.height,
+                    clamped.width,
+                    clamped.height
+                );
+                self.clamp_warned = true;
+            }
+            let _ = self.window.request_inner_size(clamped);
+        }
+        self.config.width = clamped.width;
+        self.config.height = clamped.height;
         self.configure();
     }
 

@@ -13,14 +13,19 @@ impl App {
         match self.game.switch_to(&path, &gfx.device, &gfx.queue) {
             Ok(()) => {
                 self.drag = None;
-                gfx.window
-                    .set_title(&format!("Onde — {}", self.game.level.name));
+                gfx.window.set_title(&format!(
+                    "Onde — {}",
+                    crate::level::printable(&self.game.level.name)
+                ));
                 let text = match &self.game.hook_error {
                     Some(e) => (
-                        format!("loaded {}, but the fluid failed: {e}", path.display()),
+                        format!(
+                            "loaded {}, but the fluid failed: {e}",
+                            crate::level::shown(&path)
+                        ),
                         true,
                     ),
-                    None => (format!("loaded {}", path.display()), false),
+                    None => (format!("loaded {}", crate::level::shown(&path)), false),
                 };
                 self.set_message(text.0, text.1);
             }
@@ -28,20 +33,22 @@ impl App {
         }
     }
 
-    /// The current level's index in `levels/`, if it is one of them.
+    /// The current level's place among [`available_levels`], if it is one
+    /// of them.
     pub(super) fn level_slot(&self) -> Option<(usize, usize)> {
         let levels = available_levels();
-        let current = std::fs::canonicalize(&self.game.level_path).ok()?;
-        let i = levels
-            .iter()
-            .position(|(_, p)| std::fs::canonicalize(p).ok().as_ref() == Some(&current))?;
+        let current = &self.game.level_path;
+        let canonical = std::fs::canonicalize(current).ok();
+        let i = levels.iter().position(|(_, p)| {
+            p == current || (canonical.is_some() && std::fs::canonicalize(p).ok() == canonical)
+        })?;
         Some((i + 1, levels.len()))
     }
 
     pub(super) fn switch_relative(&mut self, step: isize) {
         let levels = available_levels();
         if levels.is_empty() {
-            self.set_message("no levels in levels/".into(), true);
+            self.set_message("no levels found".into(), true);
             return;
         }
         let n = levels.len() as isize;
@@ -57,7 +64,7 @@ impl App {
         match levels.get(number - 1) {
             Some((_, p)) => self.switch_level(p.clone()),
             None => self.set_message(
-                format!("no level {number}: there are {} in levels/", levels.len()),
+                format!("no level {number}: there are {}", levels.len()),
                 true,
             ),
         }

@@ -170,8 +170,10 @@ impl ApplicationHandler for App {
         }
         match Gfx::new(event_loop, self.display.clone(), self.size, self.vsync) {
             Ok(mut gfx) => {
-                gfx.window
-                    .set_title(&format!("Onde — {}", self.game.level.name));
+                gfx.window.set_title(&format!(
+                    "Onde — {}",
+                    crate::level::printable(&self.game.level.name)
+                ));
                 self.game.attach(&gfx.device, &gfx.queue, &mut gfx.renderer);
                 if let Some(e) = self.game.hook_error.clone() {
                     self.message = Some((format!("fluid: {e}"), true, Instant::now()));
