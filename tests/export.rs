@@ -105,10 +105,83 @@ fn stage_timings_exist_exactly_with_timestamp_queries() {
     if let Some(ms) = timings {
         assert_eq!(ms.len(), fluid.stages().len());
         assert_eq!(fluid.stages(), &onde_sph::DFSPH_STAGES[..]);
-        assert!(ms.iter().all(|t| t.is_finite() && *t >= 0.0));
+        // every pass ran, so every stage took time (timestamps are in ns)
         assert!(
-            ms.iter().sum::<f32>() > 0.0,
-            "all stages took no time: {ms:?}"
+            ms.iter().all(|t| t.is_finite() && *t > 0.0),
+            "a stage took no time: {ms:?}"
         );
+    }
+}
+
+/// The file's bytes against the format, decoded by hand rather than by
+/// `read_ply`: the header line by line, then 8 little-endian floats a
+/// particle.
+#[test]
+fn ply_bytes_match_the_format_by_hand() {
+    use glam::Vec3;
+    let ps = [
+        onde_sph::ParticleState {
+            position: Vec3::new(1.0, -2.5, 0.125),
+            velocity: Vec3::new(0.5, 0.0, -3.0),
+            density: 1000.5,
+            pressure: 9810.0,
+        },
+        onde_sph::ParticleState {
+            position: Vec3::new(0.0, 1e-3, 7.0),
+            velocity: Vec3::ZERO,
+            density: 999.0,
+            pressure: 0.0,
+        },
+    ];
+    let mut bytes = Vec::new();
+    write_ply(&mut bytes, &ps, 1.5).unwrap();
+    let header = "ply\nformat binary_little_endian 1.0\ncomment onde time 1.500000000\nelement vertex 2\n\
+        property float x\nproperty float y\nproperty float z\nproperty float vx\nproperty float vy\n\
+        property float vz\nproperty float density\nproperty float pressure\nend_header\n";
+    assert_eq!(&bytes[..header.len()], header.as_bytes());
+    let body = &bytes[header.len()..];
+    assert_eq!(body.len(), 2 * 8 * 4);
+    let f = |i: usize| f32::from_le_bytes(body[4 * i..4 * i + 4].try_into().unwrap());
+    let expected = [
+        1.0, -2.5, 0.125, 0.5, 0.0, -3.0, 1000.5, 9810.0, 0.0, 1e-3, 7.0, 0.0, 0.0, 0.0, 999.0, 0.0,
+    ];
+    for (i, e) in expected.iter().enumerate() {
+        assert_eq!(f(i), *e, "float {i}");
+    }
+}
+
+/// Broken files give an error, never a panic or a wrong read.
+#[test]
+fn read_ply_refuses_broken_files() {
+    let ps = [onde_sph::ParticleState {
+        position: glam::Vec3::ONE,
+        velocity: glam::Vec3::ZERO,
+        density: 1000.0,
+        pressure: 0.0,
+    }];
+    let mut good = Vec::new();
+    write_ply(&mut good, &ps, 0.0).unwrap();
+    let text = String::from_utf8_lossy(&good).to_string();
+    let cases: Vec<(&str, Vec<u8>)> = vec![
+        ("empty", Vec::new()),
+        ("truncated body", good[..good.len() - 3].to_vec()),
+        (
+            "no end_header",
+            b"ply\nformat binary_little_endian 1.0\nelement vertex 1\n".to_vec(),
+        ),
+        ("not a PLY", b"solid cube\nendsolid\n".to_vec()),
+        (
+            "ascii format",
+            text.replace("binary_little_endian", "ascii").into_bytes(),
+        ),
+        (
+            "huge count",
+            text.replace("element vertex 1", "element vertex 4000000000")
+                .into_bytes(),
+        ),
+    ];
+    for (what, bytes) in cases {
+        let r = read_ply(std::io::Cursor::new(bytes));
+        assert!(r.is_err(), "{what}: read as {:?}", r.map(|(p, _)| p.len()));
     }
 }

@@ -63,13 +63,20 @@ fn every_shipped_level_runs_headless() {
         };
         let summary = run_headless(&g.device, &g.queue, &mut fluid, &opts, |_| {}).unwrap();
         assert_eq!(summary.frames, 200);
+        // every frame simulates its 1/60 s, capped sub-steps or not
         assert!(
-            summary.simulated > 0.5,
-            "{name}: only {} s simulated",
+            (summary.simulated - 200.0 / 60.0).abs() < 1e-3,
+            "{name}: {} s simulated in 200 frames",
             summary.simulated
         );
         let ps = fluid.read_particles().unwrap();
-        assert_eq!(ps.len(), summary.particles);
+        // the size asked for is honoured within 10 % (lattice rows and
+        // colliders included)
+        assert!(
+            ps.len().abs_diff(1500) * 10 <= 1500,
+            "{name}: {} particles for 1 500 asked",
+            ps.len()
+        );
         assert_sane(&level, &ps);
         // the max includes lone splash droplets (ρ far below ρ0), so judge the mean
         assert!(
@@ -185,6 +192,9 @@ fn radial_spread(strength: f32) -> (f32, f32) {
 
 #[test]
 fn push_moves_fluid_away_from_the_ray_and_pull_towards_it() {
+    // push spreads the tube's water outward freely; pull can only gather
+    // it as far as incompressibility lets (the water drawn in must rise),
+    // so the same strength moves the mean distance about half as much
     let (b, a) = radial_spread(60.0);
     assert!(a > b + 0.01, "push: mean distance {b} -> {a}");
     let (b, a) = radial_spread(-60.0);

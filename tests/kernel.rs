@@ -56,17 +56,25 @@ fn gradient_matches_finite_differences() {
 fn pressure_gradient_never_vanishes_inside_support() {
     // the true gradient goes to 0 at r -> 0 (clumping); the held one does not
     assert!(kernel::dw(0.01 * H, H).abs() < 0.05 * kernel::dw(0.66 * H, H).abs());
-    for i in 0..199 {
-        let r = i as f32 / 100.0 * H;
+    // against the spline's slope written out here, not the crate's `dw`:
+    // dK/dr = σ/h (−3q + 9/4 q²) below q = 1, −σ/h · 3/4 (2 − q)² up to 2,
+    // σ = 1/(π h³); held at its q = 2/3 value, −σ/h, below 2/3
+    let sigma_h = 1.0 / (std::f32::consts::PI * H.powi(4));
+    for i in 0..200 {
+        let q = i as f32 / 100.0;
+        let expected = if q < 2.0 / 3.0 {
+            -sigma_h
+        } else if q < 1.0 {
+            sigma_h * (-3.0 * q + 2.25 * q * q)
+        } else {
+            -sigma_h * 0.75 * (2.0 - q).powi(2)
+        };
+        let got = kernel::dw_pressure(q * H, H);
         assert!(
-            kernel::dw_pressure(r, H) < 0.0,
-            "zero slope at r/h = {}",
-            r / H
+            (got - expected).abs() <= 1e-5 * sigma_h,
+            "q = {q}: {got} vs {expected}"
         );
-        let true_slope = kernel::dw(r, H);
-        if r >= 2.0 / 3.0 * H {
-            assert!((kernel::dw_pressure(r, H) - true_slope).abs() <= 1e-3 * true_slope.abs());
-        }
+        assert!(q >= 2.0 - 1e-6 || got < 0.0, "zero slope at q = {q}");
     }
 }
 
@@ -117,17 +125,53 @@ fn wall_volume_fraction_matches_half_space_integral() {
     assert_eq!(kernel::wall_phi(2.0), 0.0);
 }
 
+/// The calibrated mass, summed by brute force over a lattice written out
+/// here (not `kernel::lattice_sum`), gives ρ0 at a particle deep inside it.
 #[test]
 fn mass_calibration_gives_rest_density_inside_a_lattice() {
     let params = onde_sph::FluidParams::default();
     let d = params.derive().unwrap();
-    let rho = d.mass * kernel::lattice_sum(params.particle_spacing, d.h);
-    assert!((rho - params.rest_density).abs() < 1e-3 * params.rest_density);
-    // and the mass is within a few percent of ρ0 s³
-    let naive = params.rest_density * params.particle_spacing.powi(3);
+    let s = params.particle_spacing;
+    let reach = (2.0 * d.h / s).ceil() as i32 + 1;
+    let mut rho = 0.0f64;
+    for x in -reach..=reach {
+        for y in -reach..=reach {
+            for z in -reach..=reach {
+                let r = (glam::Vec3::new(x as f32, y as f32, z as f32) * s).length();
+                rho += (d.mass * kernel::w(r, d.h)) as f64;
+            }
+        }
+    }
+    assert!(
+        (rho - params.rest_density as f64).abs() < 1e-3 * params.rest_density as f64,
+        "ρ = {rho} inside the lattice"
+    );
+    // and the mass is within a few percent of ρ0 s³ (the lattice sum of the
+    // spline at h = s is not exactly 1/s³)
+    let naive = params.rest_density * s.powi(3);
     assert!(
         (d.mass / naive - 1.0).abs() < 0.05,
         "mass {} vs ρ0 s³ {naive}",
         d.mass
     );
+}
+
+/// A frame's sub-steps: equal ones within the bound, and where the cap
+/// binds, the cap's number of the bound's length (the frame falls short).
+#[test]
+fn substeps_split_a_frame_and_the_cap_binds() {
+    use onde_sph::substeps;
+    let (n, dt) = substeps(1.0 / 60.0, 0.005, 64);
+    assert_eq!(n, 4);
+    assert!((dt - 1.0 / 240.0).abs() < 1e-9);
+    let (n, dt) = substeps(1.0 / 60.0, 1e-4, 16);
+    assert_eq!(
+        (n, dt),
+        (16, 1e-4),
+        "the cap binds: 16 × 0.1 ms of a 16.7 ms frame"
+    );
+    assert_eq!(substeps(0.01, 0.02, 8), (1, 0.01));
+    for bad in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        assert_eq!(substeps(bad, 0.005, 16), (0, 0.0), "dt = {bad}");
+    }
 }

@@ -111,3 +111,76 @@ fn headless_run_writes_stats_and_a_summary() {
     assert!(dir.join("ply/frame_000004.ply").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Width and height of a PNG, from its IHDR chunk (bytes 16..24, big-endian).
+fn png_size(path: &std::path::Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+#[test]
+fn screenshot_writes_a_png_of_the_requested_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("shot.png");
+    let (code, stdout, err) = onde(&[
+        "--level",
+        "pool",
+        "--particles",
+        "1000",
+        "--frames",
+        "2",
+        "--width",
+        "200",
+        "--height",
+        "120",
+        "--screenshot",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("200x120"), "{stdout}");
+    assert_eq!(png_size(&out), (200, 120));
+}
+
+#[test]
+fn sequence_every_writes_every_kth_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("clip.png");
+    let (code, stdout, err) = onde(&[
+        "--level",
+        "canal",
+        "--particles",
+        "1000",
+        "--frames",
+        "6",
+        "--sequence-every",
+        "2",
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "--screenshot",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("wrote 3 frames"), "{stdout}");
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["clip_000002.png", "clip_000004.png", "clip_000006.png"]
+    );
+    for n in names {
+        assert_eq!(png_size(&dir.path().join(n)), (96, 64));
+    }
+}

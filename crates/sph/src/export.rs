@@ -1,10 +1,10 @@
 //! Particle export as binary little-endian PLY (ParaView, Blender and
 //! splashsurf read it): one vertex per particle, float properties
 //! `x y z vx vy vz density pressure`, the simulated time in a header comment.
-//! Files are written to a temporary name and renamed, so a failed write
-//! never leaves half a file.
+//! Files are written through [`crate::output`] (a temporary name, then a
+//! rename), so a failed write never leaves half a file.
 
-use std::io::{self, BufRead, Write};
+use std::io::{self, BufRead, Read, Write};
 use std::path::Path;
 
 use glam::Vec3;
@@ -61,6 +61,11 @@ pub fn read_ply(mut input: impl BufRead) -> io::Result<(Vec<ParticleState>, f64)
     let mut count = None;
     let mut time = 0.0;
     let mut properties = Vec::new();
+    let mut magic = String::new();
+    input.read_line(&mut magic)?;
+    if magic.trim_end() != "ply" {
+        return Err(bad("not a PLY file (no `ply` first line)"));
+    }
     loop {
         let mut line = String::new();
         if input.read_line(&mut line)? == 0 {
@@ -86,8 +91,19 @@ pub fn read_ply(mut input: impl BufRead) -> io::Result<(Vec<ParticleState>, f64)
         _ => return Err(bad("unexpected vertex properties")),
     };
     let count = count.ok_or_else(|| bad("no vertex element"))?;
-    let mut body = vec![0u8; count * stride];
-    input.read_exact(&mut body)?;
+    let len = count
+        .checked_mul(stride)
+        .ok_or_else(|| bad("vertex count too large"))?;
+    // read what is there, not what the header claims: a wrong count is an
+    // error, not an allocation of its size
+    let mut body = Vec::new();
+    input.take(len as u64).read_to_end(&mut body)?;
+    if body.len() != len {
+        return Err(bad(&format!(
+            "the header says {count} vertices, the file holds {} bytes of {len}",
+            body.len()
+        )));
+    }
     let particles = body
         .chunks_exact(stride)
         .map(|c| {

@@ -15,27 +15,56 @@ pub struct SizeOptions {
 }
 
 /// The level's parameters and particles, with the size options applied and
-/// nobody starting inside a collider.
+/// nobody starting inside a collider. A requested count is met within a
+/// few per cent: the spacing from the blocks' volume is corrected for the
+/// lattice's whole rows and for the particles the colliders displace.
 pub fn level_fluid(
     level: &Level,
     scene: &Scene,
     size: SizeOptions,
 ) -> (FluidParams, Vec<Particle>) {
     let mut params = level.fluid_params();
-    if let Some(n) = size.particles {
-        params.particle_spacing = spacing_for_count(&level.fluid_blocks, n);
+    let colliders = scene.colliders();
+    let fill = |spacing: f32| {
+        let mut particles: Vec<Particle> = level
+            .fluid_blocks
+            .iter()
+            .flat_map(|b| onde_sph::setup::fill_box(*b, spacing))
+            .collect();
+        remove_inside(&mut particles, &colliders, 0.5 * spacing);
+        particles
+    };
+    let Some(n) = size.particles else {
+        return (params, fill(params.particle_spacing));
+    };
+    let mut spacing = spacing_for_count(&level.fluid_blocks, n);
+    let mut best = (spacing, fill(spacing));
+    for _ in 0..6 {
+        let got = best.1.len().max(1) as f32;
+        if (got - n as f32).abs() <= 0.02 * n as f32 {
+            break;
+        }
+        spacing *= (got / n as f32).cbrt();
+        let particles = fill(spacing);
+        if (particles.len() as f32 - n as f32).abs() < (best.1.len() as f32 - n as f32).abs() {
+            best = (spacing, particles);
+        }
     }
-    let mut particles: Vec<Particle> = level
-        .fluid_blocks
-        .iter()
-        .flat_map(|b| onde_sph::setup::fill_box(*b, params.particle_spacing))
-        .collect();
-    remove_inside(
-        &mut particles,
-        &scene.colliders(),
-        0.5 * params.particle_spacing,
-    );
-    (params, particles)
+    // the count is a staircase in the spacing: look around the best for a
+    // closer step
+    let off = |len: usize| (len as f32 - n as f32).abs();
+    if off(best.1.len()) > 0.02 * n as f32 {
+        let around = best.0;
+        for k in -10..=10 {
+            let spacing = around * (1.0 + 0.004 * k as f32);
+            let particles = fill(spacing);
+            if off(particles.len()) < off(best.1.len()) {
+                best = (spacing, particles);
+            }
+        }
+    }
+    params.particle_spacing = best.0;
+    (params, best.1)
 }
 
 /// A fluid for the level on `device`, colliders set.
