@@ -466,3 +466,107 @@ fn a_fluid_pinned_to_the_walls_is_not_sane() {
         .collect();
     assert_sane(&params, &ps);
 }
+
+/// The twin against the GPU in everything a game frame brings: a moving,
+/// rotated box and a moving sphere, the pointer, external forces, bouncy
+/// walls (restitution 0.5) and a frame of several sub-steps (so the
+/// colliders move within it, `substep_alpha` < 1). Three sub-steps of a
+/// jittered dam keep the two within float round-off of each other; no
+/// particle ends inside a collider.
+#[test]
+fn a_game_frame_matches_the_twin_and_nothing_enters_a_collider() {
+    use glam::Quat;
+    use onde_sph::{Collider, ColliderShape, Pointer};
+    let (base, mut particles) = small_dam(3000, 19);
+    let params = FluidParams {
+        restitution: 0.5,
+        friction: 0.3,
+        ..base
+    };
+    let d = params.derive().unwrap();
+    let dt = 2.5 * d.max_dt; // three sub-steps
+    let moving = |shape, from: Vec3, to: Vec3, rotation| Collider {
+        shape,
+        center: to,
+        rotation,
+        prev_center: from,
+        velocity: (to - from) / dt,
+    };
+    let colliders = [
+        moving(
+            ColliderShape::Box {
+                half_extents: Vec3::new(0.08, 0.2, 0.3),
+            },
+            Vec3::new(0.55, 0.2, 0.4),
+            Vec3::new(0.6, 0.2, 0.4),
+            Quat::from_rotation_y(0.4),
+        ),
+        moving(
+            ColliderShape::Sphere { radius: 0.12 },
+            Vec3::new(0.3, 0.5, 0.3),
+            Vec3::new(0.3, 0.45, 0.35),
+            Quat::IDENTITY,
+        ),
+    ];
+    // as a level starts: nobody inside a collider where it begins (a
+    // particle deep inside has two nearest faces, and round-off picks one)
+    let at_start: Vec<Collider> = colliders
+        .iter()
+        .map(|c| Collider::fixed(c.shape, c.prev_center, c.rotation))
+        .collect();
+    onde_sph::setup::remove_inside(&mut particles, &at_start, 0.5 * params.particle_spacing);
+    let pointer = Some(Pointer {
+        origin: Vec3::new(0.2, 1.5, 0.4),
+        direction: -Vec3::Y,
+        radius: 0.15,
+        strength: 60.0,
+    });
+    let forces: Vec<Vec3> = (0..particles.len())
+        .map(|i| Vec3::new(((i % 7) as f32 - 3.0) * 1e-4, 0.0, 0.0))
+        .collect();
+    let mut gpu_fluid = new_fluid(params, &particles);
+    let mut cpu_fluid = CpuFluid::new(params, &particles).unwrap();
+    gpu_fluid.set_colliders(&colliders).unwrap();
+    cpu_fluid.set_colliders(&colliders).unwrap();
+    gpu_fluid.set_pointer(pointer).unwrap();
+    cpu_fluid.set_pointer(pointer).unwrap();
+    gpu_fluid.set_external_forces(&forces).unwrap();
+    cpu_fluid.set_external_forces(&forces).unwrap();
+    let g = gpu();
+    let mut enc = g.device.create_command_encoder(&Default::default());
+    let report = gpu_fluid.step(&mut enc, dt);
+    g.queue.submit([enc.finish()]);
+    assert_eq!(report.substeps, 3);
+    assert_eq!(cpu_fluid.step(dt), 3);
+    let gp = gpu_fluid.read_particles().unwrap();
+    let cp = cpu_fluid.particles();
+    let v_scale = cp.iter().map(|p| p.velocity.length()).fold(0.0, f32::max);
+    for (i, (a, b)) in gp.iter().zip(&cp).enumerate() {
+        assert!(
+            (a.position - b.position).length() < 1e-5,
+            "position {i}: GPU {} vs CPU {}",
+            a.position,
+            b.position
+        );
+        assert!(
+            (a.velocity - b.velocity).length() <= 1e-3 * v_scale,
+            "velocity {i}: GPU {} vs CPU {}",
+            a.velocity,
+            b.velocity
+        );
+    }
+    // no penetration: every particle outside both colliders, as they
+    // stand at the frame's end
+    let sp = onde_sph::gpu_types::SimParams {
+        substep_alpha: 1.0,
+        ..bytemuck::Zeroable::zeroed()
+    };
+    for c in &colliders {
+        let gc = onde_sph::gpu_types::GpuCollider::from(c);
+        for (i, p) in gp.iter().enumerate() {
+            let depth = cpu::collider_surface(&sp, &gc, p.position).0;
+            assert!(depth > -1e-4, "particle {i} is {depth} m inside a collider");
+        }
+    }
+    assert_sane(&params, &gp);
+}
