@@ -201,8 +201,36 @@ fn push_moves_fluid_away_from_the_ray_and_pull_towards_it() {
     assert!(a < b - 0.005, "pull: mean distance {b} -> {a}");
 }
 
+/// Every corner of the panel's sliders keeps the fluid sane (no NaN, no
+/// escape, not pinned to the walls) and no particle faster than Ritter's
+/// dam-break front for the container's depth.
 #[test]
 fn panel_extremes_keep_the_fluid_stable() {
+    panel_extremes(onde_sph::Solver::Dfsph, false);
+}
+
+/// The corners' energy: kinetic energy at most what it was plus the
+/// potential energy released. Ignored: both solvers fail it today
+/// (measured 2026-12-15 on the dam break, 1 200 particles, first corner
+/// k = 5000, η = 0, one sub-step a frame, 40 frames): DFSPH 0 -> 271 J of
+/// kinetic energy with 214 J released (+27 %); WCSPH 0 -> 303 J while the
+/// potential energy rose 10 J (its wall sum over-counts density at the
+/// container's edges, and k = 5000 turns that into a jolt). Run with
+/// `cargo test --test fluid_game -- --ignored energy` once fixed; see
+/// `docs/physics.md`, Known limits.
+#[test]
+#[ignore]
+fn panel_extremes_conserve_energy_dfsph() {
+    panel_extremes(onde_sph::Solver::Dfsph, true);
+}
+
+#[test]
+#[ignore]
+fn panel_extremes_conserve_energy_wcsph() {
+    panel_extremes(onde_sph::Solver::Wcsph, true);
+}
+
+fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     let g = gpu();
     let level = load_level(onde_engine::resolve_level("dam_break").unwrap()).unwrap();
     let scene = Scene::from_level(&level);
@@ -215,7 +243,11 @@ fn panel_extremes_keep_the_fluid_stable() {
     let mut hook = SphHook::new(controls);
     hook.on_level_loaded(&g.device, &g.queue, &level, &scene)
         .unwrap();
-    let base = *hook.fluid().unwrap().params();
+    let base = onde_sph::FluidParams {
+        solver,
+        ..*hook.fluid().unwrap().params()
+    };
+    hook.apply_params(base).unwrap();
     let corners = [
         (
             *STIFFNESS_RANGE.end(),
@@ -253,6 +285,8 @@ fn panel_extremes_keep_the_fluid_stable() {
         assert_sane(&level, &ps);
         ps.len()
     };
+    let mass = hook.fluid().unwrap().derived().mass;
+    let height = level.container.max.y - level.container.min.y;
     for (k, eta, substeps, gy) in corners {
         let p = onde_sph::FluidParams {
             stiffness: k,
@@ -263,7 +297,37 @@ fn panel_extremes_keep_the_fluid_stable() {
         };
         hook.apply_params(p).unwrap();
         assert_eq!(*hook.fluid().unwrap().params(), p);
+        // energy: the solvers only dissipate, so the kinetic energy after
+        // is at most the kinetic energy before plus the potential energy
+        // released, under this corner's gravity (5 % for the time
+        // discretisation's work error)
+        let energies = |ps: &[ParticleState]| {
+            ps.iter().fold((0.0f64, 0.0f64), |(ke, pe), q| {
+                let m = mass as f64;
+                (
+                    ke + 0.5 * m * q.velocity.length_squared() as f64,
+                    pe - m * (p.gravity.dot(q.position)) as f64,
+                )
+            })
+        };
+        let (ke0, pe0) = energies(&hook.fluid().unwrap().read_particles().unwrap());
         run(&mut hook, 40);
+        let ps = hook.fluid().unwrap().read_particles().unwrap();
+        let (ke1, pe1) = energies(&ps);
+        let released = pe0 - pe1;
+        assert!(
+            !check_energy || ke1 <= ke0 + released.max(0.0) + 0.05 * (ke0 + released.abs()) + 1e-9,
+            "corner k {k} η {eta} g {gy}: kinetic energy {ke0:.4} -> {ke1:.4} J with {released:.4} J released"
+        );
+        // and no particle faster than the fastest surge water of the
+        // container's depth can make: Ritter's dam-break front, 2 √(g H)
+        // (faster than a free fall from H: the bulk pushes the front)
+        let v_max = ps.iter().map(|q| q.velocity.length()).fold(0.0, f32::max);
+        let ritter = 2.0 * (gy.abs() * height).sqrt();
+        assert!(
+            v_max <= ritter + (2.0 * ke0 / mass as f64).sqrt() as f32,
+            "corner k {k} η {eta} g {gy}: {v_max} m/s, Ritter's front for the container's depth is {ritter}"
+        );
     }
     // spacing rebuilds the fluid, with the new particle count
     let before = run(&mut hook, 1);
@@ -392,8 +456,9 @@ fn offscreen_render_shows_the_fluid_where_it_is() {
         let mut game = Game::new(level, path, Box::new(SphHook::new(controls)));
         let mut renderer = Renderer::new(&g.device, &g.queue, OFFSCREEN_FORMAT);
         game.attach(&g.device, &g.queue, &mut renderer);
-        // two frames: the surface textures follow the size of the first
-        let img = render_game(&g.device, &g.queue, &mut renderer, &mut game, 2, size).unwrap();
+        // one frame: the hook is told the target size before it prepares
+        // the surface (it used to follow the size a frame late)
+        let img = render_game(&g.device, &g.queue, &mut renderer, &mut game, 1, size).unwrap();
         let p = game.camera.world_to_screen(centre, size.0, size.1).unwrap();
         let c = img.get_pixel(p.x as u32, p.y as u32).0;
         let (r, gr, b) = (c[0] as f32, c[1] as f32, c[2] as f32);
@@ -432,4 +497,57 @@ fn render_pass_time_exists_exactly_with_timestamp_queries() {
     if let Some(ms) = ms {
         assert!(ms.is_finite() && ms > 0.0, "{ms} ms");
     }
+}
+
+/// Hot reload as the R key does it, through the real hook: an edited file
+/// is picked up (a new spacing, a new particle count); a broken one is
+/// refused and the same fluid runs on, same time, same particles.
+#[test]
+fn hot_reload_picks_up_an_edit_and_a_broken_file_keeps_the_fluid() {
+    use onde_engine::offscreen::{OFFSCREEN_FORMAT, render_game};
+    use onde_engine::{Game, Renderer};
+    let g = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tank.ron");
+    std::fs::write(&file, TANK).unwrap();
+    let mut game = Game::new(
+        load_level(&file).unwrap(),
+        file.clone(),
+        Box::new(SphHook::default()),
+    );
+    let mut renderer = Renderer::new(&g.device, &g.queue, OFFSCREEN_FORMAT);
+    game.attach(&g.device, &g.queue, &mut renderer);
+    let frames = |game: &mut Game, renderer: &mut Renderer, n| {
+        render_game(&g.device, &g.queue, renderer, game, n, (64, 48)).unwrap();
+    };
+    frames(&mut game, &mut renderer, 3);
+    // "N particles · ... · t = T s"
+    let status = |game: &Game| game.hook.status().expect("the hook has a fluid");
+    let count = |s: &str| s.split(' ').next().unwrap().parse::<usize>().unwrap();
+    let before = status(&game);
+    // an edit: finer spacing, more particles
+    std::fs::write(
+        &file,
+        TANK.replace("particle_spacing: 0.04", "particle_spacing: 0.03"),
+    )
+    .unwrap();
+    game.switch_to(&file, &g.device, &g.queue).unwrap();
+    assert!(game.hook_error.is_none(), "{:?}", game.hook_error);
+    let edited = status(&game);
+    assert!(count(&edited) > count(&before), "{before} -> {edited}");
+    assert!(
+        edited.ends_with("t = 0.00 s"),
+        "a reload restarts: {edited}"
+    );
+    frames(&mut game, &mut renderer, 2);
+    let running = status(&game);
+    // a broken file: refused with its position, nothing changes
+    std::fs::write(&file, TANK.replace("container:", "container")).unwrap();
+    let err = game.switch_to(&file, &g.device, &g.queue).unwrap_err();
+    assert!(err.to_string().contains("tank.ron:"), "{err}");
+    assert_eq!(status(&game), running, "the running fluid changed");
+    frames(&mut game, &mut renderer, 1);
+    let later = status(&game);
+    assert_eq!(count(&later), count(&running));
+    assert_ne!(later, running, "the fluid stopped");
 }
