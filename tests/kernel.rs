@@ -110,14 +110,18 @@ fn wall_volume_fraction_matches_half_space_integral() {
         let dz = (2.0 * H as f64 - d) / 400.0;
         let phi: f64 = (0..400).map(|i| slab(d + (i as f64 + 0.5) * dz) * dz).sum();
         let analytic = kernel::wall_phi(delta as f32) as f64;
+        // relative: φ falls to 1.3e-3 at δ = 1.5 and to 0 at 2, where an
+        // absolute 1e-3 would pass anything; the floor, 1e-7, is f32's
+        // rounding of the polynomial's O(1/2) terms (0.5 × 2⁻²³ ≈ 6e-8),
+        // which cancel in the tail
         assert!(
-            (phi - analytic).abs() < 1e-3,
+            (phi - analytic).abs() <= 1e-3 * analytic + 1e-7,
             "δ = {delta}: {phi} vs {analytic}"
         );
         let g_numeric = slab(d) * H as f64 / 2.0;
         let g = kernel::wall_g(delta as f32) as f64;
         assert!(
-            (g - g_numeric).abs() < 1e-3,
+            (g - g_numeric).abs() <= 1e-3 * g_numeric + 1e-7,
             "δ = {delta}: G {g} vs {g_numeric}"
         );
     }

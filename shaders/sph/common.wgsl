@@ -166,7 +166,10 @@ fn wall_phi(delta: f32) -> f32 {
         return x3 * x3 / 20.0 - 3.0 * x2 * x3 / 20.0 + x3 / 3.0 - 0.7 * x + 0.5;
     }
     if x < 2.0 {
-        return -x3 * x3 / 60.0 + 3.0 * x2 * x3 / 20.0 - 0.5 * x2 * x2 + 2.0 * x3 / 3.0 - 0.8 * x + 8.0 / 15.0;
+        // in t = 2 - delta: the expanded polynomial's O(6) terms cancel in f32
+        let t = 2.0 - x;
+        let t5 = t * t * t * t * t;
+        return t5 * (3.0 - t) / 60.0;
     }
     return 0.0;
 }
@@ -179,7 +182,8 @@ fn wall_g(delta: f32) -> f32 {
         return -0.15 * x2 * x2 * x + 0.375 * x2 * x2 - 0.5 * x2 + 0.35;
     }
     if x < 2.0 {
-        return 0.05 * x2 * x2 * x - 0.375 * x2 * x2 + x2 * x - x2 + 0.4;
+        let t = 2.0 - x;
+        return t * t * t * t * (5.0 - 2.0 * t) / 40.0;
     }
     return 0.0;
 }

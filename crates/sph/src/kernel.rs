@@ -60,8 +60,11 @@ pub fn wall_phi(delta: f32) -> f32 {
     if x < 1.0 {
         x3 * x3 / 20.0 - 3.0 * x2 * x3 / 20.0 + x3 / 3.0 - 0.7 * x + 0.5
     } else if x < 2.0 {
-        -x3 * x3 / 60.0 + 3.0 * x2 * x3 / 20.0 - 0.5 * x2 * x2 + 2.0 * x3 / 3.0 - 0.8 * x
-            + 8.0 / 15.0
+        // in t = 2 − δ, so the tail is not a difference of O(6) terms in
+        // f32 (which left it wrong by ~1e-6 near δ = 2)
+        let t = 2.0 - x;
+        let t5 = t * t * t * t * t;
+        t5 * (3.0 - t) / 60.0
     } else {
         0.0
     }
@@ -74,7 +77,8 @@ pub fn wall_g(delta: f32) -> f32 {
     if x < 1.0 {
         -0.15 * x2 * x2 * x + 0.375 * x2 * x2 - 0.5 * x2 + 0.35
     } else if x < 2.0 {
-        0.05 * x2 * x2 * x - 0.375 * x2 * x2 + x2 * x - x2 + 0.4
+        let t = 2.0 - x;
+        t * t * t * t * (5.0 - 2.0 * t) / 40.0
     } else {
         0.0
     }
