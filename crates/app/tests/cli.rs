@@ -1,20 +1,9 @@
 //! The `onde` binary's command line: bad input gives a message and a
 //! non-zero exit, and a headless run writes what it was asked to.
 
-use std::process::Command;
+mod common;
 
-fn onde(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_onde"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", "/tmp")
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::onde;
 
 #[test]
 fn unknown_level_lists_the_available_ones() {

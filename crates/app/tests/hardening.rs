@@ -2,29 +2,12 @@
 //! that found the defect: files written safely, sizes checked, levels found
 //! from anywhere and checked, and clear errors.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn run_in(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_onde"));
-    cmd.args(args)
-        .current_dir(dir)
-        .env("XDG_RUNTIME_DIR", "/tmp")
-        .env_remove("ONDE_LEVELS");
-    for (k, v) in env {
-        cmd.env(k, v);
-    }
-    cmd.output().expect("runs")
-}
-
-fn onde(args: &[&str]) -> (i32, String, String) {
-    let out = run_in(&std::env::temp_dir(), args, &[]);
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::{onde, run_in};
 
 /// A headless run of a small pool: enough to write stats.
 fn small_run<'a>(extra: &[&'a str]) -> Vec<&'a str> {
