@@ -2,6 +2,8 @@
 //! Shared by the test binaries: one device per binary, from the same helper
 //! users get. No adapter is a failure, never a skip.
 
+pub mod wcsph;
+
 use std::sync::OnceLock;
 
 use glam::Vec3;
@@ -120,4 +122,22 @@ pub fn assert_each_matches(what: &str, gpu: &[[f32; 4]], cpu: &[Vec3], rel: f32,
         "{what}: only {checked} of {} particles were held to the relative bound",
         cpu.len()
     );
+}
+
+/// No NaN and nothing outside `level`'s container, naming the level.
+pub fn assert_level_sane(level: &onde_engine::Level, ps: &[ParticleState]) {
+    let c = level.container;
+    for (i, p) in ps.iter().enumerate() {
+        assert!(
+            p.position.is_finite() && p.velocity.is_finite(),
+            "{}: particle {i} NaN",
+            level.name
+        );
+        assert!(
+            p.position.cmpge(c.min).all() && p.position.cmple(c.max).all(),
+            "{}: particle {i} escaped to {}",
+            level.name,
+            p.position
+        );
+    }
 }
