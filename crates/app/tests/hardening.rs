@@ -124,8 +124,9 @@ fn sigterm_during_a_run_leaves_no_temporary_file() {
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
     assert!(!leftovers(dir.path()).is_empty(), "no pending stats file");
-    let killed = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+    // the shell's own kill: no procps needed
+    let killed = Command::new("sh")
+        .args(["-c", &format!("kill -TERM {}", child.id())])
         .status()
         .unwrap();
     assert!(killed.success());
