@@ -1,6 +1,6 @@
 //! The WCSPH GPU passes against their CPU twin and brute force: stage by
-//! stage, force term by force term, over a hundred steps, and in a game
-//! frame with moving colliders, the pointer and external forces.
+//! stage, force term by force term, over a hundred steps; and a game frame
+//! with moving colliders, the pointer and external forces for both solvers.
 
 mod common;
 
@@ -188,16 +188,35 @@ fn neighbour_sets_equal_brute_force() {
 /// particle ends inside a collider.
 #[test]
 fn a_game_frame_matches_the_twin_and_nothing_enters_a_collider() {
+    game_frame(onde_sph::Solver::Wcsph);
+}
+
+/// The same frame with DFSPH: its solves run the same iterations on both
+/// sides (the first frame records 16 and both stop at the same error).
+#[test]
+fn a_dfsph_game_frame_matches_the_twin_and_nothing_enters_a_collider() {
+    let _guard = common::serial();
+    game_frame(onde_sph::Solver::Dfsph);
+}
+
+fn game_frame(solver: onde_sph::Solver) {
     use glam::Quat;
     use onde_sph::{Collider, ColliderShape, Pointer};
     let (base, mut particles) = small_dam(3000, 19);
     let params = FluidParams {
         restitution: 0.5,
         friction: 0.3,
+        solver,
         ..base
     };
-    let d = params.derive().unwrap();
-    let dt = 2.5 * d.max_dt; // three sub-steps
+    // a frame of three sub-steps: the middle of the frame lengths that take
+    // three (the bound depends on the frame's length through gravity)
+    let probe = CpuFluid::new(params, &particles).unwrap();
+    let three: Vec<f32> = (1..4000)
+        .map(|k| k as f32 * 1e-5)
+        .filter(|&dt| probe.substeps_for(dt).0 == 3)
+        .collect();
+    let dt = 0.5 * (three[0] + three[three.len() - 1]);
     let moving = |shape, from: Vec3, to: Vec3, rotation| Collider {
         shape,
         center: to,
@@ -249,21 +268,21 @@ fn a_game_frame_matches_the_twin_and_nothing_enters_a_collider() {
     let mut enc = g.device.create_command_encoder(&Default::default());
     let report = gpu_fluid.step(&mut enc, dt);
     g.queue.submit([enc.finish()]);
-    assert_eq!(report.substeps, 3);
-    assert_eq!(cpu_fluid.step(dt), 3);
+    assert_eq!(report.substeps, 3, "{solver:?}");
+    assert_eq!(cpu_fluid.step(dt), 3, "{solver:?}");
     let gp = gpu_fluid.read_particles().unwrap();
     let cp = cpu_fluid.particles();
     let v_scale = cp.iter().map(|p| p.velocity.length()).fold(0.0, f32::max);
     for (i, (a, b)) in gp.iter().zip(&cp).enumerate() {
         assert!(
             (a.position - b.position).length() < 1e-5,
-            "position {i}: GPU {} vs CPU {}",
+            "{solver:?} position {i}: GPU {} vs CPU {}",
             a.position,
             b.position
         );
         assert!(
             (a.velocity - b.velocity).length() <= 1e-3 * v_scale,
-            "velocity {i}: GPU {} vs CPU {}",
+            "{solver:?} velocity {i}: GPU {} vs CPU {}",
             a.velocity,
             b.velocity
         );
