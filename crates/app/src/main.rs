@@ -103,7 +103,12 @@ fn main() -> ExitCode {
     .init();
     // Ctrl-C or SIGTERM: no temporary file stays behind (finished files
     // were renamed into place and stay)
+    // runs stop at their next frame and leave through main, closing the
+    // device and files in order; a run that does not (the window) is ended
+    // here after a grace period
     if let Err(e) = ctrlc::set_handler(|| {
+        onde_sph::output::interrupt();
+        std::thread::sleep(std::time::Duration::from_secs(5));
         onde_sph::output::remove_pending();
         eprintln!("interrupted");
         std::process::exit(130);
@@ -133,8 +138,16 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    match run(cli, path) {
+    let result = run(cli, path);
+    // temporary files of an interrupted run are gone by now (their
+    // OutputFiles dropped); remove any a panic or a device left
+    onde_sph::output::remove_pending();
+    match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if onde_sph::output::interrupted() => {
+            eprintln!("interrupted: {e:#}");
+            ExitCode::from(130)
+        }
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE

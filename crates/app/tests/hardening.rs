@@ -229,11 +229,23 @@ fn shipped_levels_are_found_from_any_folder_and_by_a_moved_binary() {
     // a copy of the binary elsewhere
     let moved = dir.path().join("onde");
     std::fs::copy(env!("CARGO_BIN_EXE_onde"), &moved).unwrap();
-    let out = Command::new(&moved)
-        .args(["--list-levels"])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
+    // a child forked by a parallel test may briefly hold the copy's write
+    // descriptor ("text file busy"): try again
+    let out = (0..50)
+        .find_map(|_| {
+            match Command::new(&moved)
+                .args(["--list-levels"])
+                .current_dir(dir.path())
+                .output()
+            {
+                Err(e) if e.raw_os_error() == Some(26) => {
+                    std::thread::sleep(std::time::Duration::from_millis(100));
+                    None
+                }
+                other => Some(other.unwrap()),
+            }
+        })
+        .expect("the copied binary stayed busy");
     let list = String::from_utf8_lossy(&out.stdout);
     for name in ["canal", "dam_break", "pool"] {
         assert!(list.contains(name), "{list}");

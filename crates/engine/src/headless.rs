@@ -134,6 +134,8 @@ pub enum HeadlessError {
     },
     #[error("--export-every must be at least 1")]
     ExportEvery,
+    #[error("interrupted at frame {frame}")]
+    Interrupted { frame: u32 },
     #[error("the simulation produced a non-finite value at frame {frame}")]
     NotFinite { frame: u32 },
 }
@@ -239,6 +241,9 @@ pub fn run_headless(
         };
         let mut error_sum = 0.0;
         for frame in 1..=opts.frames {
+            if onde_sph::output::interrupted() {
+                return Err(HeadlessError::Interrupted { frame });
+            }
             let t = Instant::now();
             let substeps = step_frame(device, queue, fluid, opts.frame_dt, &mut summary);
             // the read-back waits for the frame, so its statistics are in
@@ -368,6 +373,9 @@ pub fn soak(
     let start = Instant::now();
     let mut run = RunSummary::default();
     while run.substeps < substeps {
+        if onde_sph::output::interrupted() {
+            return Err(HeadlessError::Interrupted { frame: s.frames });
+        }
         step_frame(device, queue, fluid, 1.0 / 60.0, &mut run);
         s.frames += 1;
         if !s.frames.is_multiple_of(check_every.max(1)) && run.substeps < substeps {

@@ -218,6 +218,7 @@ pub fn render_sequence(
     let (gpu, mut renderer, mut game) = offscreen_game(level_path, hook, size)?;
     let mut written = Vec::new();
     for output in outputs {
+        anyhow::ensure!(!onde_sph::output::interrupted(), "interrupted");
         let image = render_game(
             &gpu.device,
             &gpu.queue,

@@ -15,6 +15,20 @@ use std::sync::Mutex;
 /// the process is interrupted (Ctrl-C, SIGTERM).
 static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Asks long runs to stop at their next frame (a signal handler calls it).
+pub fn interrupt() {
+    INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst);
+}
+
+/// Whether [`interrupt`] was called: loops check it once a frame and stop
+/// with an error, so the process ends through `main` with every device
+/// and file closed in order.
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst)
+}
+
 /// Removes every temporary file still being written; for a signal handler,
 /// just before the process exits.
 pub fn remove_pending() {

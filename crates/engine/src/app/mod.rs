@@ -263,6 +263,11 @@ impl ApplicationHandler for App {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        // Ctrl-C or SIGTERM: close the window the ordinary way
+        if onde_sph::output::interrupted() {
+            event_loop.exit();
+            return;
+        }
         match &self.gfx {
             Some(gfx) if !gfx.minimised() => {
                 event_loop.set_control_flow(ControlFlow::Poll);
