@@ -226,6 +226,17 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
     onde_engine::run(options)
 }
 
+/// A progress bar of `len` steps drawn with `template` (indicatif's plain
+/// bar if the template is refused).
+fn progress(len: u64, template: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 /// `--headless --soak`: every level for `--soak-substeps` sub-steps, one
 /// summary line each; fails if any level went unsound.
 fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
@@ -237,12 +248,9 @@ fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
         let scene = Scene::from_level(&level);
         let mut fluid = build_fluid(&gpu.device, &gpu.queue, &level, &scene, size)
             .with_context(|| format!("building the fluid of {}", shown(&entry.path)))?;
-        let bar = indicatif::ProgressBar::new(cli.soak_substeps);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{prefix} {bar:30} {pos}/{len} sub-steps, {msg} [{elapsed} < {eta}]",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        let bar = progress(
+            cli.soak_substeps,
+            "{prefix} {bar:30} {pos}/{len} sub-steps, {msg} [{elapsed} < {eta}]",
         );
         bar.set_prefix(entry.name.clone());
         let summary = onde_engine::headless::soak(
@@ -299,12 +307,9 @@ fn headless(cli: &Cli, path: &std::path::Path, size: SizeOptions) -> anyhow::Res
         fluid.len(),
         gpu.describe()
     );
-    let bar = indicatif::ProgressBar::new(frames as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} frames, {msg} [{elapsed} < {eta}]",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    let bar = progress(
+        frames as u64,
+        "{bar:40} {pos}/{len} frames, {msg} [{elapsed} < {eta}]",
     );
     let result = run_headless(&gpu.device, &gpu.queue, &mut fluid, &opts, |f| {
         bar.set_message(format!("t = {:.2} s", f.time));

@@ -80,6 +80,16 @@ pub struct RunSummary {
     pub iterations: [u64; 2],
 }
 
+impl RunSummary {
+    /// Adds what a step's solves did (DFSPH; nothing for WCSPH).
+    fn add_iterations(&mut self, stats: Option<SolverStats>) {
+        if let Some(v) = stats {
+            self.iterations[0] += v.iterations[0] as u64;
+            self.iterations[1] += v.iterations[1] as u64;
+        }
+    }
+}
+
 impl std::fmt::Display for RunSummary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
@@ -153,21 +163,28 @@ fn prepare_dir(dir: &Path) -> Result<(), HeadlessError> {
 }
 
 /// Checks, before any work, that the run can write what it is asked to:
-/// the export folder (made if missing) and the stats file's path.
-pub fn check_outputs(opts: &HeadlessOptions) -> Result<(), HeadlessError> {
+/// the export folder (made if missing) and the stats file's path, which it
+/// returns checked.
+pub fn check_outputs(opts: &HeadlessOptions) -> Result<Option<OutputPath>, HeadlessError> {
     if let Some(dir) = &opts.export_dir {
         if opts.export_every == 0 {
             return Err(HeadlessError::ExportEvery);
         }
         prepare_dir(dir)?;
     }
-    if let Some(path) = &opts.stats {
-        OutputPath::check(path).map_err(|error| HeadlessError::Stats {
-            path: path.clone(),
-            error,
-        })?;
+    opts.stats
+        .as_ref()
+        .map(|path| OutputPath::check(path).map_err(stats_error(path)))
+        .transpose()
+}
+
+/// `--stats`' error for `path`.
+fn stats_error(path: &Path) -> impl Fn(std::io::Error) -> HeadlessError {
+    let path = path.to_path_buf();
+    move |error| HeadlessError::Stats {
+        path: path.clone(),
+        error,
     }
-    Ok(())
 }
 
 /// Simulates `frame_dt` seconds: one `step`, or more where the sub-step
@@ -198,10 +215,7 @@ fn step_frame(
             return substeps;
         }
         let _ = device.poll(wgpu::PollType::wait_indefinitely());
-        if let Some(v) = fluid.solver_stats() {
-            summary.iterations[0] += v.iterations[0] as u64;
-            summary.iterations[1] += v.iterations[1] as u64;
-        }
+        summary.add_iterations(fluid.solver_stats());
     }
 }
 
@@ -216,20 +230,11 @@ pub fn run_headless(
     opts: &HeadlessOptions,
     mut on_frame: impl FnMut(&FrameStats),
 ) -> Result<RunSummary, HeadlessError> {
-    check_outputs(opts)?;
-    let stats_err = |path: &Path| {
-        let path = path.to_path_buf();
-        move |error| HeadlessError::Stats { path, error }
-    };
     // checked and opened before any work; a regular file appears only
     // when the run completes
-    let mut stats = match &opts.stats {
-        Some(path) => Some(
-            OutputPath::check(path)
-                .and_then(|out| out.create())
-                .map_err(stats_err(path))?,
-        ),
-        None => None,
+    let mut stats = match (check_outputs(opts)?, &opts.stats) {
+        (Some(out), Some(path)) => Some(out.create().map_err(stats_error(path))?),
+        _ => None,
     };
     let result = (|| {
         let params = *fluid.params();
@@ -249,10 +254,7 @@ pub fn run_headless(
             // the read-back waits for the frame, so its statistics are in
             let particles = fluid.read_particles()?;
             let solver = fluid.solver_stats();
-            if let Some(v) = solver {
-                summary.iterations[0] += v.iterations[0] as u64;
-                summary.iterations[1] += v.iterations[1] as u64;
-            }
+            summary.add_iterations(solver);
             let ms = t.elapsed().as_secs_f64() * 1e3;
             let s = Summary::of(&particles, mass, params.rest_density);
             if !(s.kinetic_energy.is_finite() && s.mean_density_error.is_finite()) {
@@ -267,10 +269,7 @@ pub fn run_headless(
                 solver,
             };
             if let (Some(w), Some(path)) = (stats.as_mut(), &opts.stats) {
-                writeln!(w, "{}", line.json()).map_err(|error| HeadlessError::Stats {
-                    path: path.clone(),
-                    error,
-                })?;
+                writeln!(w, "{}", line.json()).map_err(stats_error(path))?;
             }
             if let Some(dir) = &opts.export_dir
                 && frame % opts.export_every == 0
@@ -293,7 +292,7 @@ pub fn run_headless(
     })();
     let summary = result?;
     if let (Some(out), Some(path)) = (stats, &opts.stats) {
-        out.commit().map_err(stats_err(path))?;
+        out.commit().map_err(stats_error(path))?;
     }
     Ok(summary)
 }

@@ -105,11 +105,6 @@ impl OutputPath {
         Ok(Self { given, kind })
     }
 
-    /// Whether the output replaces a regular file (else it streams).
-    pub fn is_regular(&self) -> bool {
-        matches!(self.kind, Kind::Replace(_))
-    }
-
     /// Starts writing; nothing reaches a regular target before
     /// [`OutputFile::commit`].
     pub fn create(&self) -> io::Result<OutputFile> {
@@ -248,12 +243,4 @@ impl Drop for OutputFile {
             forget_pending(temp.path());
         }
     }
-}
-
-/// Writes `bytes` to `path` safely (see the module's description).
-pub fn write_file(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let out = OutputPath::check(path)?;
-    let mut file = out.create()?;
-    file.write_all(bytes).map_err(|e| error(path, e))?;
-    file.commit()
 }

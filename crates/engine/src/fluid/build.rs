@@ -37,22 +37,21 @@ pub fn level_fluid(
     let Some(n) = size.particles else {
         return (params, fill(params.particle_spacing));
     };
+    let off = |len: usize| (len as f32 - n as f32).abs();
     let mut spacing = spacing_for_count(&level.fluid_blocks, n);
     let mut best = (spacing, fill(spacing));
     for _ in 0..6 {
-        let got = best.1.len().max(1) as f32;
-        if (got - n as f32).abs() <= 0.02 * n as f32 {
+        if off(best.1.len()) <= 0.02 * n as f32 {
             break;
         }
-        spacing *= (got / n as f32).cbrt();
+        spacing *= (best.1.len().max(1) as f32 / n as f32).cbrt();
         let particles = fill(spacing);
-        if (particles.len() as f32 - n as f32).abs() < (best.1.len() as f32 - n as f32).abs() {
+        if off(particles.len()) < off(best.1.len()) {
             best = (spacing, particles);
         }
     }
     // the count is a staircase in the spacing: look around the best for a
     // closer step
-    let off = |len: usize| (len as f32 - n as f32).abs();
     if off(best.1.len()) > 0.02 * n as f32 {
         let around = best.0;
         for k in -10..=10 {
