@@ -17,6 +17,7 @@ fn entity(name: &str, mesh: MeshKind, position: Vec3) -> EntityDesc {
         color: (0.5, 0.5, 0.5),
         collider: false,
         movable: false,
+        body: Default::default(),
     }
 }
 

@@ -119,7 +119,7 @@ fn gpu_density_equals_brute_force_sum() {
     run(&mut fluid, 1);
     let dbg = fluid.read_debug().unwrap();
     let d = *fluid.derived();
-    let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, None);
+    let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, 0, None);
     for (slot, &id) in dbg.order.iter().enumerate().step_by(7) {
         let p = particles[id as usize].position;
         let sum: f32 = particles
@@ -148,7 +148,7 @@ fn neighbour_sets_equal_brute_force() {
         p.position = p.position.clamp(params.container.min, params.container.max);
     }
     let d = params.derive().unwrap();
-    let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, None);
+    let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, 0, None);
     let pos: Vec<glam::Vec4> = particles.iter().map(|p| p.position.extend(0.0)).collect();
     let (keys, order) = cpu::sort_pairs(&cpu::hash(&sp, &pos));
     let start = cpu::ranges(&keys, d.num_cells());

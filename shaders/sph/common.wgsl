@@ -33,7 +33,7 @@ struct SimParams {
     max_iterations: u32,    // DFSPH: the divergence solve runs at most this many
     max_iterations_density: u32, // and the density solve this many
     wall_union: u32,        // 1: walls combine as a union (DFSPH), 0: as a sum (WCSPH)
-    _pad0: u32,
+    num_bodies: u32,        // the first num_bodies colliders are dynamic bodies
 }
 
 struct Collider {
@@ -46,6 +46,8 @@ struct Collider {
     _pad1: u32,
     velocity: vec3<f32>,
     _pad2: u32,
+    angular_velocity: vec3<f32>, // rad/s, world frame
+    _pad3: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: SimParams;
@@ -206,6 +208,11 @@ fn collider_center(c: Collider) -> vec3<f32> {
     return mix(c.prev_center, c.center, params.substep_alpha);
 }
 
+// The solid's velocity at x: its centre's plus the spin's.
+fn collider_point_velocity(c: Collider, x: vec3<f32>) -> vec3<f32> {
+    return c.velocity + cross(c.angular_velocity, x - collider_center(c));
+}
+
 fn collider_surface(c: Collider, p: vec3<f32>) -> Surface {
     let center = collider_center(c);
     if c.kind == 1u {
@@ -332,7 +339,7 @@ fn wall_terms(p: vec3<f32>) -> WallTerms {
         empty *= 1.0 - phi;
         let g = -k * wall_g(delta) / (1.0 - phi) * s.normal;
         sum += g;
-        moving += dot(col.velocity, g);
+        moving += dot(collider_point_velocity(col, p), g);
     }
     return WallTerms(empty * sum, empty * moving);
 }
@@ -364,7 +371,7 @@ fn constrain(p_in: vec3<f32>, v_in: vec3<f32>) -> Constrained {
         let s = collider_surface(col, p);
         if s.dist < 0.0 {
             p -= s.dist * s.normal;
-            v = collide(v, s.normal, col.velocity);
+            v = collide(v, s.normal, collider_point_velocity(col, p));
         }
     }
     for (var k = 0; k < 3; k++) {

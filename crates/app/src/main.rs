@@ -12,6 +12,7 @@ use std::process::ExitCode;
 use anyhow::Context as _;
 use clap::Parser;
 use onde_engine::fluid::{ColorMode, Controls, SizeOptions, SphHook, build_fluid};
+use onde_engine::bodies::BodyWorld;
 use onde_engine::headless::{HeadlessOptions, check_outputs, run_headless};
 use onde_engine::level::{MAX_LEVEL_PARTICLES, shown};
 use onde_engine::{AppOptions, DEFAULT_LEVEL, Scene, load_level, resolve_level};
@@ -253,11 +254,12 @@ fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
             "{prefix} {bar:30} {pos}/{len} sub-steps, {msg} [{elapsed} < {eta}]",
         );
         bar.set_prefix(entry.name.clone());
+        let mut world = BodyWorld::new(scene, fluid.params());
         let summary = onde_engine::headless::soak(
             &gpu.device,
             &gpu.queue,
             &mut fluid,
-            &level.name,
+            &mut world,
             cli.soak_substeps,
             60,
             |s| {
@@ -311,7 +313,8 @@ fn headless(cli: &Cli, path: &std::path::Path, size: SizeOptions) -> anyhow::Res
         frames as u64,
         "{bar:40} {pos}/{len} frames, {msg} [{elapsed} < {eta}]",
     );
-    let result = run_headless(&gpu.device, &gpu.queue, &mut fluid, &opts, |f| {
+    let mut world = BodyWorld::new(scene, fluid.params());
+    let result = run_headless(&gpu.device, &gpu.queue, &mut fluid, &mut world, &opts, |f| {
         bar.set_message(format!("t = {:.2} s", f.time));
         bar.inc(1);
     });

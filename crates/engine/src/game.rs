@@ -100,17 +100,17 @@ impl Game {
         dt: f32,
     ) {
         self.scene.update_motion(dt);
-        let frame = FrameInput {
+        let mut frame = FrameInput {
             device,
             queue,
-            scene: &self.scene,
+            scene: &mut self.scene,
             camera: &self.camera,
             dt,
             interaction: &self.interaction,
             target_size: size,
             render_gpu_ms: renderer.gpu_ms(),
         };
-        self.hook.update(encoder, &frame);
+        self.hook.update(encoder, &mut frame);
     }
 
     /// Draws the scene, and the hook inside the main pass.

@@ -9,10 +9,11 @@ use onde_sph::export::{Summary, write_ply_file};
 use onde_sph::output::OutputPath;
 use onde_sph::{Fluid, FluidError, SolverStats};
 
+use crate::bodies::{BodyState, BodyWorld};
 use crate::fluid::SizeOptions;
 
 /// One line of `--stats`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct FrameStats {
     pub frame: u32,
     pub time: f64,
@@ -22,6 +23,8 @@ pub struct FrameStats {
     /// DFSPH: what the solves of this frame did (a read-back of the frame
     /// itself: headless runs wait for each frame anyway).
     pub solver: Option<SolverStats>,
+    /// Every dynamic body at the end of the frame.
+    pub bodies: Vec<BodyState>,
 }
 
 impl FrameStats {
@@ -29,7 +32,7 @@ impl FrameStats {
     pub fn json(&self) -> String {
         let s = &self.summary;
         format!(
-            "{{\"frame\":{},\"time\":{:.6},\"particles\":{},\"mean_density_error\":{:.6e},\"max_density_error\":{:.6e},\"max_speed\":{:.6},\"kinetic_energy\":{:.6e},\"mean_pressure\":{:.3},\"max_pressure\":{:.3},\"substeps\":{},{}\"ms_per_step\":{:.3}}}",
+            "{{\"frame\":{},\"time\":{:.6},\"particles\":{},\"mean_density_error\":{:.6e},\"max_density_error\":{:.6e},\"max_speed\":{:.6},\"kinetic_energy\":{:.6e},\"mean_pressure\":{:.3},\"max_pressure\":{:.3},\"substeps\":{},{}\"ms_per_step\":{:.3},\"bodies\":[{}]}}",
             self.frame,
             self.time,
             s.count,
@@ -47,7 +50,12 @@ impl FrameStats {
                     it[0], it[1], v.max_error[0], v.max_error[1]
                 )
             }),
-            self.ms_per_step
+            self.ms_per_step,
+            self.bodies
+                .iter()
+                .map(BodyState::json)
+                .collect::<Vec<_>>()
+                .join(",")
         )
     }
 }
@@ -195,12 +203,14 @@ fn step_frame(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     fluid: &mut Fluid,
+    world: &mut BodyWorld,
     frame_dt: f32,
     summary: &mut RunSummary,
-) -> u32 {
+) -> Result<u32, FluidError> {
     let mut left = frame_dt;
     let mut substeps = 0;
     loop {
+        world.advance(fluid, left)?;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("headless frame"),
         });
@@ -212,7 +222,7 @@ fn step_frame(
         left -= report.simulated;
         // round-off leaves a sliver; a frame never needs a step for it
         if report.substeps == 0 || left <= 1e-4 * frame_dt {
-            return substeps;
+            return Ok(substeps);
         }
         let _ = device.poll(wgpu::PollType::wait_indefinitely());
         summary.add_iterations(fluid.solver_stats());
@@ -227,6 +237,7 @@ pub fn run_headless(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     fluid: &mut Fluid,
+    world: &mut BodyWorld,
     opts: &HeadlessOptions,
     mut on_frame: impl FnMut(&FrameStats),
 ) -> Result<RunSummary, HeadlessError> {
@@ -250,7 +261,7 @@ pub fn run_headless(
                 return Err(HeadlessError::Interrupted { frame });
             }
             let t = Instant::now();
-            let substeps = step_frame(device, queue, fluid, opts.frame_dt, &mut summary);
+            let substeps = step_frame(device, queue, fluid, world, opts.frame_dt, &mut summary)?;
             // the read-back waits for the frame, so its statistics are in
             let particles = fluid.read_particles()?;
             let solver = fluid.solver_stats();
@@ -267,6 +278,7 @@ pub fn run_headless(
                 ms_per_step: ms,
                 substeps,
                 solver,
+                bodies: world.states(),
             };
             if let (Some(w), Some(path)) = (stats.as_mut(), &opts.stats) {
                 writeln!(w, "{}", line.json()).map_err(stats_error(path))?;
@@ -316,13 +328,18 @@ pub struct SoakSummary {
     pub worst_mean_density_error: f64,
     pub worst_max_density_error: f64,
     pub checks: u32,
+    /// Dynamic bodies non-finite or outside the container, most at one check.
+    pub body_faults: usize,
 }
 
 impl SoakSummary {
     /// Whether the run stayed sound: nothing non-finite, nothing outside,
     /// every particle counted at every check.
     pub fn sound(&self) -> bool {
-        self.nan == 0 && self.escaped == 0 && self.min_count == self.particles
+        self.nan == 0
+            && self.escaped == 0
+            && self.min_count == self.particles
+            && self.body_faults == 0
     }
 }
 
@@ -330,7 +347,7 @@ impl std::fmt::Display for SoakSummary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "soak {}: {} particles, {} sub-steps in {} frames, {:.2} s simulated in {:.0} s wall, {} checks: NaN {}, escaped {}, fewest counted {}, worst density error mean {:.3} % max {:.2} % — {}",
+            "soak {}: {} particles, {} sub-steps in {} frames, {:.2} s simulated in {:.0} s wall, {} checks: NaN {}, escaped {}, fewest counted {}, bodies lost {}, worst density error mean {:.3} % max {:.2} % — {}",
             crate::level::printable(&self.level),
             self.particles,
             self.substeps,
@@ -341,6 +358,7 @@ impl std::fmt::Display for SoakSummary {
             self.nan,
             self.escaped,
             self.min_count,
+            self.body_faults,
             100.0 * self.worst_mean_density_error,
             100.0 * self.worst_max_density_error,
             if self.sound() { "sound" } else { "FAILED" }
@@ -348,15 +366,16 @@ impl std::fmt::Display for SoakSummary {
     }
 }
 
-/// Runs `fluid` in frames of 1/60 s until `substeps` sub-steps have run,
-/// reading the particles back every `check_every` frames (and at the end)
-/// to count the non-finite, the escaped and the rest, and the compression.
+/// Runs `fluid` (and the bodies of `world`) in frames of 1/60 s until
+/// `substeps` sub-steps have run, reading the particles back every
+/// `check_every` frames (and at the end) to count the non-finite, the
+/// escaped and the rest, and the compression, and to check the bodies.
 /// `on_check` sees the summary so far.
 pub fn soak(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     fluid: &mut Fluid,
-    level: &str,
+    world: &mut BodyWorld,
     substeps: u64,
     check_every: u32,
     mut on_check: impl FnMut(&SoakSummary),
@@ -364,7 +383,7 @@ pub fn soak(
     let params = *fluid.params();
     let (mass, container) = (fluid.derived().mass, params.container);
     let mut s = SoakSummary {
-        level: level.to_string(),
+        level: world.scene.name.clone(),
         particles: fluid.len(),
         min_count: fluid.len(),
         ..Default::default()
@@ -375,7 +394,7 @@ pub fn soak(
         if onde_sph::output::interrupted() {
             return Err(HeadlessError::Interrupted { frame: s.frames });
         }
-        step_frame(device, queue, fluid, 1.0 / 60.0, &mut run);
+        step_frame(device, queue, fluid, world, 1.0 / 60.0, &mut run)?;
         s.frames += 1;
         if !s.frames.is_multiple_of(check_every.max(1)) && run.substeps < substeps {
             continue;
@@ -393,6 +412,15 @@ pub fn soak(
         s.nan = s.nan.max(particles.len() - finite.len());
         s.escaped = s.escaped.max(finite.len() - inside);
         s.min_count = s.min_count.min(inside);
+        let body_faults = world
+            .states()
+            .iter()
+            .filter(|b| {
+                !(b.position.is_finite() && b.velocity.is_finite())
+                    || !container.contains(b.position)
+            })
+            .count();
+        s.body_faults = s.body_faults.max(body_faults);
         let d = Summary::of(&finite, mass, params.rest_density);
         s.worst_mean_density_error = s.worst_mean_density_error.max(d.mean_density_error);
         s.worst_max_density_error = s.worst_max_density_error.max(d.max_density_error);

@@ -52,7 +52,8 @@ pub struct InteractionState {
 pub struct FrameInput<'a> {
     pub device: &'a wgpu::Device,
     pub queue: &'a wgpu::Queue,
-    pub scene: &'a Scene,
+    /// Mutable: the fluid's hook moves the dynamic bodies.
+    pub scene: &'a mut Scene,
     pub camera: &'a Camera,
     /// Real seconds since the last frame.
     pub dt: f32,
@@ -89,7 +90,7 @@ pub trait FluidHook {
     /// Once a frame, before rendering. `frame.scene.colliders()` carries
     /// this frame's collider motion; work may be recorded into `encoder`,
     /// which is submitted with the frame.
-    fn update(&mut self, encoder: &mut wgpu::CommandEncoder, frame: &FrameInput) {}
+    fn update(&mut self, encoder: &mut wgpu::CommandEncoder, frame: &mut FrameInput) {}
 
     /// Inside the main pass, after the entities (MSAA, depth-tested).
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}

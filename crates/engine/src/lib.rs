@@ -8,6 +8,7 @@
 //! runs are in [`headless`].
 
 pub mod app;
+pub mod bodies;
 pub mod camera;
 pub mod fluid;
 pub mod game;
@@ -30,7 +31,7 @@ pub use game::Game;
 pub use hook::{FluidHook, FrameInput, InteractionState, Mode, NoFluid};
 pub use input::InputState;
 pub use level::{
-    CameraStart, DEFAULT_LEVEL, EntityDesc, Level, LevelError, MeshKind, available_levels,
+    Body, CameraStart, DEFAULT_LEVEL, EntityDesc, Level, LevelError, MeshKind, available_levels,
     load_level, resolve_level,
 };
 pub use offscreen::{Offscreen, render_game, render_to_png};

@@ -121,14 +121,24 @@ impl Drag {
         Some(ray.at(t) + self.offset)
     }
 
-    /// Moves the entity to follow `ray`; returns whether it moved.
+    /// Moves the entity to follow `ray` (a dynamic body is pulled there by
+    /// a spring, see [`crate::bodies`]); returns whether it moved.
     pub fn update(&self, scene: &mut Scene, ray: &Ray) -> bool {
-        match self.target(ray) {
-            Some(p) => {
-                scene.set_position(self.entity, p);
-                true
-            }
-            None => false,
+        let Some(p) = self.target(ray) else {
+            return false;
+        };
+        match scene.get_mut(self.entity) {
+            Some(e) if e.is_dynamic() => e.drag_target = Some(p),
+            Some(_) => scene.set_position(self.entity, p),
+            None => return false,
+        }
+        true
+    }
+
+    /// Lets go: a dynamic body keeps the velocity the spring gave it.
+    pub fn release(&self, scene: &mut Scene) {
+        if let Some(e) = scene.get_mut(self.entity) {
+            e.drag_target = None;
         }
     }
 }

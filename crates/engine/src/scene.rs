@@ -4,7 +4,7 @@
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use onde_sph::{Aabb, Collider, ColliderShape};
 
-use crate::level::{EntityDesc, Level, MeshKind};
+use crate::level::{Body, EntityDesc, Level, MeshKind};
 
 /// Index of an entity in [`Scene::entities`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -23,8 +23,14 @@ pub struct Entity {
     pub movable: bool,
     /// Centre when the current frame began ([`Scene::commit_motion`]).
     pub prev_position: Vec3,
-    /// (position − prev_position) / dt of the last [`Scene::update_motion`] (m/s).
+    /// (position − prev_position) / dt of the last [`Scene::update_motion`]
+    /// (m/s); a dynamic body's is its rigid-body velocity.
     pub velocity: Vec3,
+    /// rad/s (dynamic bodies).
+    pub angular_velocity: Vec3,
+    pub body: Body,
+    /// Where the player drags a dynamic body's centre to (a spring pulls it).
+    pub drag_target: Option<Vec3>,
 }
 
 impl Entity {
@@ -43,11 +49,19 @@ impl Entity {
             position: d.position,
             rotation,
             color: Vec3::new(d.color.0, d.color.1, d.color.2),
-            collider: d.collider,
-            movable: d.movable,
+            collider: d.collider || d.is_dynamic(),
+            movable: d.movable || d.body != Body::Static,
             prev_position: d.position,
             velocity: Vec3::ZERO,
+            angular_velocity: Vec3::ZERO,
+            body: d.body,
+            drag_target: None,
         }
+    }
+
+    /// Moved by gravity, contacts and the fluid.
+    pub fn is_dynamic(&self) -> bool {
+        matches!(self.body, Body::Dynamic { .. })
     }
 
     /// Scale applied to the unit mesh (box ±1, sphere radius 1, plane ±1 in XZ).
@@ -80,6 +94,8 @@ impl Entity {
             rotation: self.rotation,
             prev_center: self.prev_position,
             velocity: self.velocity,
+            angular_velocity: self.angular_velocity,
+            coupled: self.is_dynamic(),
         })
     }
 }
@@ -133,9 +149,10 @@ impl Scene {
     }
 
     /// Once a frame, before the fluid steps: each entity's velocity becomes
-    /// its displacement since [`Scene::commit_motion`] over `dt`.
+    /// its displacement since [`Scene::commit_motion`] over `dt` (dynamic
+    /// bodies keep theirs: the rigid-body step sets it).
     pub fn update_motion(&mut self, dt: f32) {
-        for e in &mut self.entities {
+        for e in self.entities.iter_mut().filter(|e| !e.is_dynamic()) {
             e.velocity = if dt > 0.0 && dt.is_finite() {
                 (e.position - e.prev_position) / dt
             } else {
@@ -154,10 +171,31 @@ impl Scene {
 
     /// The entities flagged `collider` (boxes and spheres), for the fluid:
     /// `center` now, `prev_center` at the frame start, `velocity` between.
+    /// The dynamic bodies come first, in [`Scene::dynamic_bodies`] order.
     pub fn colliders(&self) -> Vec<Collider> {
-        self.entities
-            .iter()
+        let (dynamic, other): (Vec<&Entity>, Vec<&Entity>) =
+            self.entities.iter().partition(|e| e.is_dynamic());
+        dynamic
+            .into_iter()
+            .chain(other)
             .filter_map(Entity::as_collider)
             .collect()
+    }
+
+    /// The dynamic bodies, in entity order (the order of their colliders).
+    pub fn dynamic_bodies(&self) -> Vec<EntityId> {
+        (0..self.entities.len())
+            .map(EntityId)
+            .filter(|id| self.entities[id.0].is_dynamic())
+            .collect()
+    }
+
+    /// Puts every dynamic body back where `level` starts it, at rest.
+    pub fn reset_bodies(&mut self, level: &Level) {
+        for (e, d) in self.entities.iter_mut().zip(&level.entities) {
+            if e.is_dynamic() {
+                *e = Entity::from_desc(d);
+            }
+        }
     }
 }

@@ -54,7 +54,8 @@ pub struct SimParams {
     pub max_iterations_density: u32,
     /// 1: walls combine as a union (DFSPH), 0: as a sum (WCSPH).
     pub wall_union: u32,
-    pub _pad: u32,
+    /// Coupled colliders (dynamic bodies), the first `num_bodies` of the list.
+    pub num_bodies: u32,
 }
 
 impl SimParams {
@@ -63,6 +64,7 @@ impl SimParams {
         d: &DerivedParams,
         num_particles: u32,
         num_colliders: u32,
+        num_bodies: u32,
         pointer: Option<Pointer>,
     ) -> Self {
         let pointer = pointer.unwrap_or(Pointer {
@@ -103,7 +105,7 @@ impl SimParams {
             max_iterations: p.max_iterations,
             max_iterations_density: p.max_iterations,
             wall_union: (p.solver == crate::Solver::Dfsph) as u32,
-            _pad: 0,
+            num_bodies,
         }
     }
 }
@@ -121,6 +123,8 @@ pub struct GpuCollider {
     pub _pad1: u32,
     pub velocity: [f32; 3],
     pub _pad2: u32,
+    pub angular_velocity: [f32; 3],
+    pub _pad3: u32,
 }
 
 impl From<&Collider> for GpuCollider {
@@ -139,6 +143,8 @@ impl From<&Collider> for GpuCollider {
             _pad1: 0,
             velocity: c.velocity.to_array(),
             _pad2: 0,
+            angular_velocity: c.angular_velocity.to_array(),
+            _pad3: 0,
         }
     }
 }

@@ -6,6 +6,7 @@
 //! forces → integrate (see `ARCHITECTURE.md`).
 
 pub mod bindings;
+pub mod bodies;
 pub mod cpu;
 pub mod cpu_dfsph;
 pub mod device;
@@ -27,6 +28,7 @@ mod stage;
 pub mod timing;
 mod validate;
 
+pub use bodies::{BodyForces, BodyImpulse};
 pub use error::FluidError;
 pub use fluid::{DebugState, Fluid, StepReport};
 pub use params::{

@@ -34,8 +34,9 @@ pub enum ColliderShape {
 }
 
 /// A solid the fluid cannot enter. It may move between frames: sub-steps
-/// interpolate its centre from `prev_center` to `center`, and `velocity` is
-/// what the fluid's no-penetration and friction are relative to.
+/// interpolate its centre from `prev_center` to `center`, and `velocity`
+/// plus `angular_velocity` × (x − centre) is what the fluid's
+/// no-penetration and friction are relative to at x.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Collider {
     pub shape: ColliderShape,
@@ -43,6 +44,12 @@ pub struct Collider {
     pub rotation: Quat,
     pub prev_center: Vec3,
     pub velocity: Vec3,
+    /// rad/s, world frame.
+    pub angular_velocity: Vec3,
+    /// A dynamic body: the fluid's force and torque on it are summed on the
+    /// GPU each step ([`crate::Fluid::body_impulses`]). Coupled colliders
+    /// come first in the list.
+    pub coupled: bool,
 }
 
 impl Collider {
@@ -54,6 +61,8 @@ impl Collider {
             rotation,
             prev_center: center,
             velocity: Vec3::ZERO,
+            angular_velocity: Vec3::ZERO,
+            coupled: false,
         }
     }
 
@@ -65,9 +74,10 @@ impl Collider {
         let finite = self.center.is_finite()
             && self.prev_center.is_finite()
             && self.velocity.is_finite()
+            && self.angular_velocity.is_finite()
             && self.rotation.is_finite();
         if !finite {
-            return Err(bad("centre, velocity and rotation must be finite"));
+            return Err(bad("centre, velocities and rotation must be finite"));
         }
         if (self.rotation.length() - 1.0).abs() > 1e-3 {
             return Err(bad("rotation must be a unit quaternion"));

@@ -104,6 +104,8 @@ pub const DF_PRESSURE_SOLVE: Kernel = kernel!(
 );
 pub const DF_VISCOSITY: Kernel = kernel!("dfsph::viscosity", "dfsph/viscosity.wgsl", DFSPH_COMMON);
 pub const DF_INTEGRATE: Kernel = kernel!("dfsph::integrate", "dfsph/integrate.wgsl", DFSPH_COMMON);
+pub const BODY_FORCES: Kernel = kernel!("sph::body_forces", "sph/body_forces.wgsl", SPH_COMMON);
+pub const BODY_SUM: Kernel = kernel!("sph::body_sum", "sph/body_sum.wgsl", SPH_COMMON);
 pub const SORT_COUNT: Kernel = kernel!("sort::count", "sort/count.wgsl", SORT_COMMON);
 pub const SORT_SCAN: Kernel = kernel!("sort::scan", "sort/scan.wgsl", SORT_COMMON);
 pub const SORT_SCATTER: Kernel = kernel!("sort::scatter", "sort/scatter.wgsl", SORT_COMMON);
@@ -125,6 +127,8 @@ pub const ALL: &[Kernel] = &[
     DF_PRESSURE_SOLVE,
     DF_VISCOSITY,
     DF_INTEGRATE,
+    BODY_FORCES,
+    BODY_SUM,
     SORT_COUNT,
     SORT_SCAN,
     SORT_SCATTER,

@@ -49,7 +49,20 @@ pub(crate) fn validate_colliders(colliders: &[Collider]) -> Result<(), FluidErro
     colliders
         .iter()
         .enumerate()
-        .try_for_each(|(i, c)| c.validate(i))
+        .try_for_each(|(i, c)| c.validate(i))?;
+    let bodies = num_bodies(colliders);
+    if let Some(i) = colliders[bodies..].iter().position(|c| c.coupled) {
+        return Err(FluidError::InvalidCollider {
+            index: bodies + i,
+            reason: "coupled colliders (dynamic bodies) must come before the others".into(),
+        });
+    }
+    Ok(())
+}
+
+/// The coupled colliders at the head of the list: the dynamic bodies.
+pub(crate) fn num_bodies(colliders: &[Collider]) -> usize {
+    colliders.iter().take_while(|c| c.coupled).count()
 }
 
 pub(crate) fn validate_pointer(pointer: &Option<Pointer>) -> Result<(), FluidError> {

@@ -66,8 +66,7 @@ impl App {
             }
             Mode::Interaction => {
                 if !pressed {
-                    self.drag = None;
-                    self.game.interaction.dragging = None;
+                    self.end_drag();
                     return;
                 }
                 let Some(ray) = self.cursor_ray() else { return };

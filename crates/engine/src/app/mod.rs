@@ -141,11 +141,18 @@ impl App {
         self.input.look = Vec2::ZERO;
     }
 
+    /// Ends a drag, if one is on: a thrown body flies on.
+    fn end_drag(&mut self) {
+        if let Some(drag) = self.drag.take() {
+            drag.release(&mut self.game.scene);
+        }
+        self.game.interaction.dragging = None;
+    }
+
     fn set_mode(&mut self, mode: Mode) {
         self.game.interaction.mode = mode;
         self.input.release_all();
-        self.drag = None;
-        self.game.interaction.dragging = None;
+        self.end_drag();
         match mode {
             Mode::Movement => {
                 self.game.scene.highlighted = None;

@@ -7,6 +7,7 @@ use std::time::Instant;
 use onde_sph::{DFSPH_STAGES, Fluid, FluidError, FluidParams, Pointer, StepReport};
 
 use super::build::build_fluid;
+use crate::bodies::{Bodies, advance_bodies};
 use super::controls::{Controls, FrameTimes};
 use super::panel::{PanelInput, panel};
 use super::spheres::{FluidStyle, SpheresRenderer};
@@ -31,6 +32,8 @@ pub struct SphHook {
     fluid: Option<Fluid>,
     level: Option<Level>,
     colliders: Vec<onde_sph::Collider>,
+    /// The level's rigid bodies, coupled to the fluid both ways.
+    bodies: Option<Bodies>,
     pub controls: Controls,
     /// Parameters as the panel edits them; applied at the next update.
     edited: Option<FluidParams>,
@@ -61,6 +64,7 @@ impl SphHook {
             fluid: None,
             level: None,
             colliders: Vec::new(),
+            bodies: None,
             controls,
             edited: None,
             step_once: false,
@@ -74,6 +78,10 @@ impl SphHook {
 
     pub fn fluid(&self) -> Option<&Fluid> {
         self.fluid.as_ref()
+    }
+
+    pub fn bodies(&self) -> Option<&Bodies> {
+        self.bodies.as_ref()
     }
 
     /// Builds the level's fluid with `params` (the level's own if `None`).
@@ -118,11 +126,12 @@ impl SphHook {
         }
     }
 
-    /// Steps the fluid by one frame of `dt` real seconds.
+    /// Steps the fluid, and the bodies with it, by one frame of `dt` real
+    /// seconds; the bodies' new poses are written into `scene`.
     pub fn step(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
-        scene: &Scene,
+        scene: &mut Scene,
         dt: f32,
         interaction: &InteractionState,
     ) {
@@ -134,9 +143,13 @@ impl SphHook {
         if self.reset {
             self.reset = false;
             let params = self.fluid.as_ref().map(|f| *f.params());
+            if let Some(level) = &self.level {
+                scene.reset_bodies(level);
+            }
             if let Err(e) = self.build(params) {
                 self.error = Some(e.to_string());
             }
+            self.bodies = self.fluid.as_ref().map(|f| Bodies::new(scene, f.params()));
         }
         let Some(fluid) = &mut self.fluid else {
             return;
@@ -175,6 +188,11 @@ impl SphHook {
             let cap = self.budget as f32 * fluid.substep_bound(dt.clamp(0.0, MAX_FRAME_DT));
             dt.clamp(0.0, MAX_FRAME_DT).min(cap)
         };
+        if let Some(bodies) = &mut self.bodies
+            && let Err(e) = advance_bodies(fluid, bodies, scene, frame_dt)
+        {
+            self.error = Some(e.to_string());
+        }
         let t = Instant::now();
         self.times.report = fluid.step(encoder, frame_dt);
         self.times.record_ms = t.elapsed().as_secs_f32() * 1e3;
@@ -231,15 +249,17 @@ impl FluidHook for SphHook {
         self.level = Some(level.clone());
         self.colliders = scene.colliders();
         self.fluid = None;
+        self.bodies = None;
         self.error = None;
         self.build(None)?;
+        self.bodies = Some(Bodies::new(scene, &level.fluid_params()));
         Ok(())
     }
 
-    fn update(&mut self, encoder: &mut wgpu::CommandEncoder, frame: &FrameInput) {
+    fn update(&mut self, encoder: &mut wgpu::CommandEncoder, frame: &mut FrameInput) {
         self.times.frame_ms = frame.dt * 1e3;
         self.times.render_gpu_ms = frame.render_gpu_ms;
-        self.step(encoder, frame.scene, frame.dt, frame.interaction);
+        self.step(encoder, &mut *frame.scene, frame.dt, frame.interaction);
         if !self.controls.surface {
             return;
         }

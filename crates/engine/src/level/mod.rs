@@ -105,6 +105,25 @@ pub enum MeshKind {
     Plane { half_size: (f32, f32) },
 }
 
+/// The lightest and heaviest dynamic body a level may have (kg/m³): cork
+/// is about 120, lead 11 340.
+pub const BODY_DENSITY_RANGE: std::ops::RangeInclusive<f32> = 10.0..=20_000.0;
+
+/// How an entity moves.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum Body {
+    /// Where the level puts it, unless `movable` (then the player drags it).
+    #[default]
+    Static,
+    /// Moved by the player only, as `movable: true`: the fluid feels it,
+    /// it never feels the fluid.
+    Kinematic,
+    /// Moved by gravity, contacts and the fluid, and by the player through a
+    /// spring; its mass and inertia follow from its shape and `density`
+    /// (kg/m³). Boxes and spheres; always a collider.
+    Dynamic { density: f32 },
+}
+
 /// One entity of a level.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -125,6 +144,16 @@ pub struct EntityDesc {
     /// Can be dragged in interaction mode.
     #[serde(default)]
     pub movable: bool,
+    /// Static (the default), kinematic or dynamic.
+    #[serde(default)]
+    pub body: Body,
+}
+
+impl EntityDesc {
+    /// Moved by gravity, contacts and the fluid.
+    pub fn is_dynamic(&self) -> bool {
+        matches!(self.body, Body::Dynamic { .. })
+    }
 }
 
 fn default_color() -> (f32, f32, f32) {
@@ -244,7 +273,27 @@ impl Level {
             if ![r, g, b].iter().all(|v| (0.0..=1.0).contains(v)) {
                 return Err(format!("{what}: color components must be in 0..=1"));
             }
-            if e.collider {
+            if let Body::Dynamic { density } = e.body {
+                if !BODY_DENSITY_RANGE.contains(&density) {
+                    return Err(format!(
+                        "{what}: body density {density} kg/m³ must be within {}..={}",
+                        BODY_DENSITY_RANGE.start(),
+                        BODY_DENSITY_RANGE.end()
+                    ));
+                }
+                if matches!(e.mesh, MeshKind::Plane { .. }) {
+                    return Err(format!(
+                        "{what}: a dynamic body must be a box or a sphere"
+                    ));
+                }
+                if !c.contains(e.position) {
+                    return Err(format!(
+                        "{what}: a dynamic body must start inside the container (its centre {:?} is outside)",
+                        e.position.to_array()
+                    ));
+                }
+            }
+            if e.collider || matches!(e.body, Body::Dynamic { .. }) {
                 if matches!(e.mesh, MeshKind::Plane { .. }) {
                     return Err(format!(
                         "{what}: a plane cannot be a collider (use a thin box)"

@@ -141,6 +141,7 @@ impl CpuFluid {
                 &self.derived,
                 self.pos.len() as u32,
                 gpu.len() as u32,
+                crate::validate::num_bodies(&self.colliders) as u32,
                 self.pointer,
             );
             sp.dt = sub_dt;
@@ -273,10 +274,12 @@ impl CpuFluid {
     }
 }
 
+mod bodies;
 mod grid;
 mod passes;
 mod walls;
 
+pub use bodies::{BodyInputs, body_impulses};
 pub use grid::*;
 pub use passes::*;
 pub use walls::*;

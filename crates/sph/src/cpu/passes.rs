@@ -91,7 +91,7 @@ pub fn constrain(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) ->
         let s = collider_surface(sp, c, p);
         if s.0 < 0.0 {
             p -= s.0 * s.1;
-            v = collide(sp, v, s.1, v3(c.velocity));
+            v = collide(sp, v, s.1, collider_point_velocity(sp, c, p));
         }
     }
     let (lo, hi) = (v3(sp.box_min), v3(sp.box_max));
@@ -108,7 +108,7 @@ pub fn constrain(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) ->
     (p, v)
 }
 
-fn collide(sp: &SimParams, v: Vec3, n: Vec3, wall_velocity: Vec3) -> Vec3 {
+pub(crate) fn collide(sp: &SimParams, v: Vec3, n: Vec3, wall_velocity: Vec3) -> Vec3 {
     let rel = v - wall_velocity;
     let vn = rel.dot(n);
     if vn >= 0.0 {

@@ -8,6 +8,12 @@ use super::grid::v3;
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::kernel;
 
+/// `collider_point_velocity`: the solid's velocity at `x`.
+pub fn collider_point_velocity(sp: &SimParams, c: &GpuCollider, x: Vec3) -> Vec3 {
+    let center = v3(c.prev_center).lerp(v3(c.center), sp.substep_alpha);
+    v3(c.velocity) + v3(c.angular_velocity).cross(x - center)
+}
+
 /// Signed distance and outward normal of a collider at `p`.
 pub fn collider_surface(sp: &SimParams, c: &GpuCollider, p: Vec3) -> (f32, Vec3) {
     let center = v3(c.prev_center).lerp(v3(c.center), sp.substep_alpha);
@@ -117,7 +123,7 @@ pub fn wall_terms(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> (Vec3, 
         empty *= 1.0 - phi;
         let g = -k * kernel::wall_g(delta) / (1.0 - phi) * n;
         sum += g;
-        moving += v3(c.velocity).dot(g);
+        moving += collider_point_velocity(sp, c, p).dot(g);
     }
     (empty * sum, empty * moving)
 }

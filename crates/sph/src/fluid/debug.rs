@@ -24,7 +24,10 @@ pub struct DebugState {
     pub neighbours: Vec<u32>,
     /// DFSPH: alpha, source, kappa sums (divergence, density) per sorted slot.
     pub sorted_solver: Vec<[f32; 4]>,
-    /// DFSPH: velocities per sorted slot after the last solve.
+    /// Positions per sorted slot, as the sub-step's passes saw them.
+    pub sorted_pos: Vec<[f32; 4]>,
+    /// Velocities per sorted slot: DFSPH's after the last solve, WCSPH's at
+    /// the sub-step's start.
     pub sorted_vel: Vec<[f32; 4]>,
     /// DFSPH: the solver's frame statistics and control blocks.
     pub solver_head: GpuSolverHead,
@@ -60,6 +63,7 @@ impl Fluid {
             sorted_accel: self.read(&b.sorted_accel)?,
             neighbours: self.read(&b.neighbours)?,
             sorted_solver: self.read(&b.sorted_solver)?,
+            sorted_pos: self.read(&b.sorted_pos)?,
             sorted_vel: self.read(&b.sorted_vel)?,
             solver_head: bytemuck::pod_read_unaligned(&head[..HEAD_BYTES as usize]),
         })

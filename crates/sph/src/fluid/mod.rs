@@ -9,6 +9,7 @@ mod encode;
 use glam::Vec3;
 
 use crate::bindings;
+use crate::bodies::{BodyCoupling, BodyForces, Inputs};
 use crate::dfsph::{Dfsph, recorded_iterations};
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::params::substeps;
@@ -17,7 +18,7 @@ use crate::sort::{RadixSort, SortBinding};
 use crate::stage::{DFSPH_STAGES, STAGES, Stage};
 use crate::timing::PassTimer;
 use crate::validate::{
-    check_device, validate_colliders, validate_forces, validate_particles, validate_pointer,
+    check_device, num_bodies, validate_colliders, validate_forces, validate_particles, validate_pointer,
 };
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_SUBSTEPS, Particle, Pointer, Solver,
@@ -63,6 +64,7 @@ pub struct Fluid {
     time: f64,
     timer: Option<PassTimer>,
     dfsph: Option<Dfsph>,
+    bodies: BodyCoupling,
 }
 
 impl Fluid {
@@ -99,6 +101,20 @@ impl Fluid {
                 particles,
             )
         });
+        let bodies = BodyCoupling::new(
+            device,
+            params.solver,
+            Inputs {
+                params: &buffers.params,
+                ext_forces: &buffers.ext_forces,
+                order: &buffers.order,
+                sorted_pos: &buffers.sorted_pos,
+                sorted_vel: &buffers.sorted_vel,
+                sorted_state: &buffers.sorted_state,
+                sorted_accel: &buffers.sorted_accel,
+                colliders: &buffers.colliders,
+            },
+        );
         let mut sort = RadixSort::new(device, n);
         sort.prepare(queue, n, derived.key_bits());
         let sort_binding = sort.bind(device, &buffers.keys, &buffers.order);
@@ -124,6 +140,7 @@ impl Fluid {
                 "sph::timestamps",
             ),
             dfsph,
+            bodies,
         })
     }
 
@@ -217,7 +234,11 @@ impl Fluid {
 
     /// The longest sub-step a frame of `dt` may take now (s).
     pub fn substep_bound(&self, dt: f32) -> f32 {
-        let v_max = self.dfsph.as_ref().map_or(0.0, |d| d.v_max);
+        // the newest read-back, as `step` will use it: what this promises
+        // is what the next `step` does
+        let v_max = self.dfsph.as_ref().map_or(0.0, |d| {
+            d.stats.latest().map_or(d.v_max, |s| s.max_speed)
+        });
         self.derived.substep_bound(v_max, dt)
     }
 
@@ -283,6 +304,7 @@ impl Fluid {
                 &self.derived,
                 self.n,
                 self.colliders.len() as u32,
+                num_bodies(&self.colliders) as u32,
                 self.pointer,
             );
             sp.dt = sub_dt;
@@ -304,11 +326,18 @@ impl Fluid {
             let frame_stats = size_of::<crate::gpu_types::GpuFrameStats>() as u64;
             encoder.clear_buffer(&self.buffers.solver, 0, Some(frame_stats));
         }
+        let bodies = num_bodies(&self.colliders);
+        if bodies > 0 {
+            self.bodies.clear(encoder);
+        }
         for s in 0..count {
             let offset = ((first + s) as u64 * SLOT) as u32;
             match &self.dfsph {
                 Some(d) => self.encode_dfsph_substep(encoder, d, offset, timed && s == 0),
                 None => self.encode_substep(encoder, offset, timed && s == 0),
+            }
+            if bodies > 0 {
+                self.bodies.encode(encoder, offset, bodies as u32, None);
             }
         }
         if timed && let Some(timer) = &mut self.timer {
@@ -324,6 +353,9 @@ impl Fluid {
         }
         let simulated = count as f32 * sub_dt;
         self.time += simulated as f64;
+        if bodies > 0 {
+            self.bodies.copy(encoder, bodies, simulated, self.time);
+        }
         StepReport {
             substeps: count,
             substep_dt: sub_dt,
@@ -340,6 +372,23 @@ impl Fluid {
         if let Some(d) = &mut self.dfsph {
             d.stats.fetch();
         }
+        self.bodies.fetch();
+    }
+
+    /// What the fluid gave the coupled colliders (the dynamic bodies, the
+    /// head of the list) in the newest frame read back since the last call,
+    /// without stalling: a frame or two late in a window, the previous
+    /// frame where the caller waits for the GPU (headless runs, tests).
+    pub fn body_forces(&self) -> Option<BodyForces> {
+        self.bodies.take()
+    }
+
+    /// Blocking read-back of the impulses the last frame gave the bodies
+    /// (tests).
+    pub fn read_body_forces(&self) -> Result<BodyForces, FluidError> {
+        let pairs: Vec<[f32; 4]> = crate::read_buffer(&self.device, &self.queue, &self.bodies.impulses)?;
+        let n = num_bodies(&self.colliders);
+        Ok(BodyForces::from_gpu(&pairs[..2 * n], 0.0, self.time))
     }
 
     /// GPU milliseconds per stage ([`Fluid::stages`] order) of one sub-step

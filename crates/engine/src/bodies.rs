@@ -1,0 +1,394 @@
+//! Rigid bodies: a level's dynamic entities integrated by rapier, with the
+//! container's walls, the static and kinematic colliders as its obstacles,
+//! and the fluid's force and torque (summed on the GPU, read back without a
+//! stall) applied once a frame. The bodies' new poses and velocities become
+//! the fluid's colliders for the frame's sub-steps. See `docs/physics.md`,
+//! "Floating bodies".
+
+use glam::{Quat, Vec3};
+use onde_sph::{BodyForces, Fluid, FluidError, FluidParams};
+use rapier3d::glamx;
+use rapier3d::prelude::*;
+
+use crate::level::{Body, MeshKind};
+use crate::scene::{EntityId, Scene};
+
+/// Thickness of the rapier walls around the container (m): thick enough
+/// that no body crosses one in a frame.
+const WALL: f32 = 1.0;
+/// The drag spring's natural frequency (Hz) and damping ratio: critically
+/// damped, so a dragged body follows the cursor without ringing.
+const DRAG_HZ: f32 = 2.5;
+const DRAG_DAMPING: f32 = 1.0;
+/// The most the drag spring may accelerate a body (m/s²), so a fling
+/// across the screen cannot launch it through a wall.
+const DRAG_MAX_ACCEL: f32 = 150.0;
+/// The longest rapier step (s): a frame is cut into steps this short, so
+/// a ball thrown at the floor at 5 m/s sinks into it by about 1 mm before
+/// the contact holds it (at one 1/60 s step: 6 mm).
+const MAX_BODY_STEP: f32 = 1.0 / 240.0;
+
+fn v(a: Vec3) -> glamx::Vec3 {
+    glamx::Vec3::from_array(a.to_array())
+}
+fn g(a: glamx::Vec3) -> Vec3 {
+    Vec3::from_array(a.to_array())
+}
+fn q(a: Quat) -> glamx::Quat {
+    glamx::Quat::from_array(a.to_array())
+}
+
+/// One dynamic body's state, as `--stats` reports it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyState {
+    pub name: String,
+    pub position: Vec3,
+    /// Unit quaternion (x, y, z, w), body → world.
+    pub orientation: Quat,
+    pub velocity: Vec3,
+    pub angular_velocity: Vec3,
+    /// kg.
+    pub mass: f32,
+    /// The fluid's mean force on it now acting (N).
+    pub fluid_force: Vec3,
+}
+
+impl BodyState {
+    /// A JSON object.
+    pub fn json(&self) -> String {
+        let a = |v: &[f32]| {
+            v.iter()
+                .map(|x| format!("{x:.6}"))
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        format!(
+            "{{\"name\":{},\"position\":[{}],\"orientation\":[{}],\"velocity\":[{}],\"angular_velocity\":[{}],\"fluid_force\":[{}]}}",
+            json_string(&self.name),
+            a(&self.position.to_array()),
+            a(&self.orientation.to_array()),
+            a(&self.velocity.to_array()),
+            a(&self.angular_velocity.to_array()),
+            a(&self.fluid_force.to_array()),
+        )
+    }
+}
+
+/// `s` as a JSON string (names are printable: the level checks them).
+fn json_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// The rapier world of a level.
+pub struct Bodies {
+    pipeline: PhysicsPipeline,
+    params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    set: RigidBodySet,
+    colliders: ColliderSet,
+    joints: ImpulseJointSet,
+    multibody: MultibodyJointSet,
+    soft: SoftBodySet,
+    ccd: CCDSolver,
+    gravity: Vec3,
+    /// Dynamic entities, in the order of their fluid colliders.
+    dynamic: Vec<(EntityId, RigidBodyHandle)>,
+    kinematic: Vec<(EntityId, RigidBodyHandle)>,
+    /// The fluid's mean force and torque on each dynamic body over the last
+    /// two frames read back; held until the next read-back arrives.
+    fluid: Vec<(Vec3, Vec3)>,
+    /// The frame read back before the last; `None` until the first one
+    /// arrives, and until then the bodies wait where they are.
+    previous: Option<BodyForces>,
+    /// Per body: impulse received from the fluid minus impulse applied
+    /// (N s): what the body is still owed, for momentum budgets.
+    owed: Vec<Vec3>,
+}
+
+/// A rapier collider for an entity's shape, if it has one.
+fn shape(mesh: MeshKind) -> Option<ColliderBuilder> {
+    match mesh {
+        MeshKind::Box { half_extents: h } => Some(ColliderBuilder::cuboid(h.x, h.y, h.z)),
+        MeshKind::Sphere { radius } => Some(ColliderBuilder::ball(radius)),
+        MeshKind::Plane { .. } => None,
+    }
+}
+
+impl Bodies {
+    /// The bodies of `scene`: its dynamic entities, the colliders they meet
+    /// (the static and movable colliders, the container's walls).
+    pub fn new(scene: &Scene, params: &FluidParams) -> Self {
+        let gravity = params.gravity;
+        let mut set = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let mut dynamic = Vec::new();
+        let mut kinematic = Vec::new();
+        for id in scene.dynamic_bodies() {
+            let e = &scene.entities[id.0];
+            let (Body::Dynamic { density }, Some(builder)) = (e.body, shape(e.mesh)) else {
+                continue;
+            };
+            let body = RigidBodyBuilder::dynamic()
+                .pose(Pose::from_parts(v(e.position), q(e.rotation)))
+                .linvel(v(e.velocity))
+                .angvel(v(e.angular_velocity))
+                .ccd_enabled(true)
+                .build();
+            let handle = set.insert(body);
+            colliders.insert_with_parent(
+                builder.density(density).friction(0.6).build(),
+                handle,
+                &mut set,
+            );
+            dynamic.push((id, handle));
+        }
+        for (i, e) in scene.entities.iter().enumerate() {
+            if !e.collider || e.is_dynamic() {
+                continue;
+            }
+            let Some(builder) = shape(e.mesh) else {
+                continue;
+            };
+            let pose = Pose::from_parts(v(e.position), q(e.rotation));
+            let body = if e.movable {
+                RigidBodyBuilder::kinematic_position_based()
+            } else {
+                RigidBodyBuilder::fixed()
+            };
+            let handle = set.insert(body.pose(pose).build());
+            colliders.insert_with_parent(builder.build(), handle, &mut set);
+            if e.movable {
+                kinematic.push((EntityId(i), handle));
+            }
+        }
+        // the container: six thick slabs just outside its faces
+        let (lo, hi) = (scene.container.min, scene.container.max);
+        let (center, half) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
+        for axis in 0..3 {
+            for side in [-1.0f32, 1.0] {
+                let mut h = half + Vec3::splat(WALL);
+                h[axis] = 0.5 * WALL;
+                let mut c = center;
+                c[axis] += side * (half[axis] + 0.5 * WALL);
+                colliders.insert(
+                    ColliderBuilder::cuboid(h.x, h.y, h.z)
+                        .translation(v(c))
+                        .friction(0.6)
+                        .build(),
+                );
+            }
+        }
+        let fluid = vec![(Vec3::ZERO, Vec3::ZERO); dynamic.len()];
+        let owed = vec![Vec3::ZERO; dynamic.len()];
+        Self {
+            pipeline: PhysicsPipeline::new(),
+            params: IntegrationParameters::default(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            set,
+            colliders,
+            joints: ImpulseJointSet::new(),
+            multibody: MultibodyJointSet::new(),
+            soft: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            gravity,
+            dynamic,
+            kinematic,
+            fluid,
+            previous: None,
+            owed,
+        }
+    }
+
+    /// How many dynamic bodies there are.
+    pub fn len(&self) -> usize {
+        self.dynamic.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.dynamic.is_empty()
+    }
+
+    /// Takes in what the fluid gave the bodies in a frame. The force that
+    /// acts until the next one arrives is the mean over this frame and the
+    /// one before: the fluid's answer to a body's motion is a frame late,
+    /// and a light body (a plank of 250 kg/m³) then rang at two frames'
+    /// period, ±5 cm/s for ever, under the last frame's force alone. Over a
+    /// run every impulse is applied once (see [`Bodies::owed_impulses`]).
+    pub fn receive(&mut self, forces: BodyForces) {
+        if forces.simulated <= 0.0 || forces.bodies.len() != self.dynamic.len() {
+            return;
+        }
+        let prev = self.previous.as_ref();
+        let time = forces.simulated + prev.map_or(0.0, |p| p.simulated);
+        for (b, now) in forces.bodies.iter().enumerate() {
+            let before = prev.map_or(Default::default(), |p| p.bodies[b]);
+            self.fluid[b] = (
+                (now.impulse + before.impulse) / time,
+                (now.angular_impulse + before.angular_impulse) / time,
+            );
+            self.owed[b] += now.impulse;
+        }
+        self.previous = Some(forces);
+    }
+
+    /// Per body, the impulse the fluid gave that has not been applied yet
+    /// (N s); with the fluid's momentum and the bodies', it closes the
+    /// momentum budget.
+    pub fn owed_impulses(&self) -> &[Vec3] {
+        &self.owed
+    }
+
+    /// The fluid's force and torque now acting on each dynamic body.
+    pub fn fluid_forces(&self) -> &[(Vec3, Vec3)] {
+        &self.fluid
+    }
+
+    /// Advances the bodies by `dt` simulated seconds under gravity, the
+    /// fluid's held forces, contacts and the drag springs, and writes their
+    /// poses and velocities into `scene`. Kinematic colliders follow the
+    /// scene.
+    pub fn step(&mut self, scene: &mut Scene, dt: f32) {
+        // until the fluid's first answer the bodies hold still: one frame
+        // of free fall into still water came back as a kick that threw a
+        // plank of 500 kg/m³ 12 cm clear of the surface
+        if dt <= 0.0 || !dt.is_finite() || self.dynamic.is_empty() || self.previous.is_none() {
+            return;
+        }
+        for (id, handle) in &self.kinematic {
+            if let (Some(e), Some(b)) = (scene.get(*id), self.set.get_mut(*handle)) {
+                b.set_next_kinematic_position(Pose::from_parts(v(e.position), q(e.rotation)));
+            }
+        }
+        for (((id, handle), (force, torque)), owed) in
+            self.dynamic.iter().zip(&self.fluid).zip(&mut self.owed)
+        {
+            let (Some(e), Some(b)) = (scene.get(*id), self.set.get_mut(*handle)) else {
+                continue;
+            };
+            *owed -= *force * dt;
+            b.reset_forces(false);
+            b.reset_torques(false);
+            let mut f = *force;
+            if let Some(target) = e.drag_target {
+                f += drag_force(b.mass(), self.gravity, target - g(b.translation()), g(b.linvel()));
+            }
+            let wake = f.length_squared() > 0.0 || e.drag_target.is_some();
+            b.add_force(v(f), wake);
+            b.add_torque(v(*torque), wake);
+        }
+        let steps = (dt / MAX_BODY_STEP).ceil().max(1.0);
+        self.params.dt = dt / steps;
+        for _ in 0..steps as u32 {
+            self.pipeline.step(
+                v(self.gravity),
+                &self.params,
+                &mut self.islands,
+                &mut self.broad_phase,
+                &mut self.narrow_phase,
+                &mut self.set,
+                &mut self.colliders,
+                &mut self.joints,
+                &mut self.multibody,
+                &mut self.soft,
+                &mut self.ccd,
+                &(),
+                &(),
+            );
+        }
+        for (id, handle) in &self.dynamic {
+            let (Some(e), Some(b)) = (scene.get_mut(*id), self.set.get(*handle)) else {
+                continue;
+            };
+            // the fluid's sub-steps move the collider from here to there
+            e.prev_position = e.position;
+            e.position = g(b.translation());
+            e.rotation = Quat::from_array(b.rotation().to_array()).normalize();
+            e.velocity = g(b.linvel());
+            e.angular_velocity = g(b.angvel());
+        }
+    }
+
+    /// Each dynamic body's state, in collider order.
+    pub fn states(&self, scene: &Scene) -> Vec<BodyState> {
+        self.dynamic
+            .iter()
+            .zip(&self.fluid)
+            .filter_map(|((id, handle), (force, _))| {
+                let (e, b) = (scene.get(*id)?, self.set.get(*handle)?);
+                Some(BodyState {
+                    name: e.name.clone(),
+                    position: e.position,
+                    orientation: e.rotation,
+                    velocity: e.velocity,
+                    angular_velocity: e.angular_velocity,
+                    mass: b.mass(),
+                    fluid_force: *force,
+                })
+            })
+            .collect()
+    }
+}
+
+/// The drag spring's force: critically damped towards `offset` (target −
+/// centre), gravity held, capped at [`DRAG_MAX_ACCEL`].
+fn drag_force(mass: f32, gravity: Vec3, offset: Vec3, velocity: Vec3) -> Vec3 {
+    let w = std::f32::consts::TAU * DRAG_HZ;
+    let a = w * w * offset - 2.0 * DRAG_DAMPING * w * velocity - gravity;
+    mass * a.clamp_length_max(DRAG_MAX_ACCEL)
+}
+
+/// One frame of the coupled world: the bodies advance by exactly the time
+/// `fluid.step(dt)` will simulate, under the fluid forces last read back;
+/// then their poses become the fluid's colliders. Call before `fluid.step`.
+pub fn advance_bodies(
+    fluid: &mut Fluid,
+    bodies: &mut Bodies,
+    scene: &mut Scene,
+    dt: f32,
+) -> Result<(), FluidError> {
+    if let Some(forces) = fluid.body_forces() {
+        bodies.receive(forces);
+    }
+    let (count, sub_dt) = fluid.substeps_for(dt);
+    bodies.step(scene, count as f32 * sub_dt);
+    fluid.set_colliders(&scene.colliders())
+}
+
+/// A level's scene and its bodies, for runs without a window.
+pub struct BodyWorld {
+    pub scene: Scene,
+    pub bodies: Bodies,
+}
+
+impl BodyWorld {
+    /// The bodies of `scene`, in the fluid of `params` (gravity, density).
+    pub fn new(scene: Scene, params: &FluidParams) -> Self {
+        Self {
+            bodies: Bodies::new(&scene, params),
+            scene,
+        }
+    }
+
+    /// See [`advance_bodies`].
+    pub fn advance(&mut self, fluid: &mut Fluid, dt: f32) -> Result<(), FluidError> {
+        advance_bodies(fluid, &mut self.bodies, &mut self.scene, dt)
+    }
+
+    pub fn states(&self) -> Vec<BodyState> {
+        self.bodies.states(&self.scene)
+    }
+}

@@ -1,0 +1,98 @@
+//! The twin of `sph::body_forces` and `sph::body_sum`: what the fluid gave
+//! each coupled collider in one sub-step, from the sub-step's sorted arrays.
+
+use glam::Vec3;
+
+use super::grid::v3;
+use super::passes::{collide, pointer_accel};
+use super::walls::{collider_point_velocity, collider_surface, wall_density_fraction};
+use crate::BodyImpulse;
+use crate::gpu_types::{GpuCollider, SimParams};
+use crate::kernel;
+
+/// A sub-step's sorted arrays, as the passes after integrate see them.
+pub struct BodyInputs<'a> {
+    pub pos: &'a [Vec3],
+    pub vel: &'a [Vec3],
+    /// (density, pressure) per slot.
+    pub state: &'a [[f32; 2]],
+    /// WCSPH: the acceleration per slot, and the external force per slot
+    /// (N); DFSPH ignores both (`vel` is already integrated).
+    pub accel: &'a [Vec3],
+    pub ext: &'a [Vec3],
+    pub pre_integrated: bool,
+}
+
+/// Body `b`'s share of the walls' gradient at `p` (points into the body).
+fn body_share(sp: &SimParams, colliders: &[GpuCollider], b: usize, p: Vec3) -> Vec3 {
+    let (dist, n) = collider_surface(sp, &colliders[b], p);
+    let g = -(2.0 / sp.h) * kernel::wall_g(dist / sp.h) * n;
+    if sp.wall_union == 0 {
+        return g;
+    }
+    let empty = 1.0 - wall_density_fraction(sp, colliders, p);
+    empty * g / (1.0 - kernel::wall_phi(dist / sp.h))
+}
+
+fn constraint_dv(
+    sp: &SimParams,
+    colliders: &[GpuCollider],
+    b: usize,
+    input: &BodyInputs,
+    i: usize,
+) -> Vec3 {
+    let p0 = input.pos[i];
+    let mut v = input.vel[i];
+    if !input.pre_integrated {
+        let a = input.accel[i] + input.ext[i] / sp.mass + pointer_accel(sp, p0);
+        v += a * sp.dt;
+    }
+    let speed = v.length();
+    if speed > sp.max_speed {
+        v *= sp.max_speed / speed;
+    }
+    let mut p = p0 + v * sp.dt;
+    let mut dv = Vec3::ZERO;
+    for (c, col) in colliders.iter().enumerate() {
+        let (dist, n) = collider_surface(sp, col, p);
+        if dist < 0.0 {
+            p -= dist * n;
+            let after = collide(sp, v, n, collider_point_velocity(sp, col, p));
+            if c == b {
+                dv += after - v;
+            }
+            v = after;
+        }
+    }
+    dv
+}
+
+/// The impulse and angular impulse (about each body's centre) the fluid
+/// gave each of the first `sp.num_bodies` colliders in the sub-step.
+pub fn body_impulses(
+    sp: &SimParams,
+    colliders: &[GpuCollider],
+    input: &BodyInputs,
+) -> Vec<BodyImpulse> {
+    (0..sp.num_bodies as usize)
+        .map(|b| {
+            let c = &colliders[b];
+            let center = v3(c.prev_center).lerp(v3(c.center), sp.substep_alpha);
+            let mut out = BodyImpulse::default();
+            for i in 0..sp.num_particles as usize {
+                let p = input.pos[i];
+                if collider_surface(sp, c, p).0 > 4.0 * sp.h {
+                    continue;
+                }
+                let [rho, pressure] = input.state[i];
+                let kappa = pressure / (rho * rho);
+                let dv = -sp.dt * kappa * sp.rest_density * body_share(sp, colliders, b, p)
+                    + constraint_dv(sp, colliders, b, input, i);
+                let j = -sp.mass * dv;
+                out.impulse += j;
+                out.angular_impulse += (p - center).cross(j);
+            }
+            out
+        })
+        .collect()
+}

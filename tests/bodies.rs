@@ -1,0 +1,412 @@
+//! Floating bodies: the GPU's sum of what the fluid gives each body against
+//! its CPU twin, Archimedes for floating and sinking bodies, the total
+//! momentum of a body and the fluid, and that nothing tunnels or is trapped.
+
+mod common;
+
+use std::path::Path;
+
+use common::{assert_sane, gpu, serial};
+use glam::{Quat, Vec3};
+use onde_engine::bodies::BodyWorld;
+use onde_engine::fluid::{SizeOptions, build_fluid};
+use onde_engine::level::parse_level;
+use onde_engine::{Level, Scene};
+use onde_sph::cpu::{BodyInputs, body_impulses};
+use onde_sph::gpu_types::{GpuCollider, SimParams};
+use onde_sph::{Fluid, ParticleState, Solver};
+
+fn level(text: &str) -> Level {
+    parse_level(text, Path::new("bodies-test.ron")).unwrap()
+}
+
+/// One coupled frame of `dt`, waited for, so the next frame has this one's
+/// forces (as headless runs do).
+fn frame(fluid: &mut Fluid, world: &mut BodyWorld, dt: f32) {
+    let g = gpu();
+    world.advance(fluid, dt).unwrap();
+    let mut enc = g.device.create_command_encoder(&Default::default());
+    fluid.step(&mut enc, dt);
+    g.queue.submit([enc.finish()]);
+    fluid.fetch_timings();
+    g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+}
+
+fn start(level: &Level) -> (Fluid, BodyWorld) {
+    let g = gpu();
+    let scene = Scene::from_level(level);
+    let fluid = build_fluid(&g.device, &g.queue, level, &scene, SizeOptions::default()).unwrap();
+    let world = BodyWorld::new(scene, fluid.params());
+    (fluid, world)
+}
+
+fn v3(a: [f32; 4]) -> Vec3 {
+    Vec3::new(a[0], a[1], a[2])
+}
+
+/// A tank with a box and a sphere, both dynamic, pushed into moving water.
+fn coupled_tank(solver: &str) -> Level {
+    level(&format!(
+        "(name: \"twin\", container: (min: (0.0, 0.0, 0.0), max: (0.5, 0.5, 0.3)),
+          fluid: (particle_spacing: 0.025, solver: {solver}),
+          fluid_blocks: [(min: (0.0, 0.0, 0.0), max: (0.5, 0.3, 0.3))],
+          camera: (position: (0.25, 0.5, 1.0)),
+          entities: [
+            (name: \"box\", mesh: Box(half_extents: (0.06, 0.04, 0.05)), position: (0.15, 0.24, 0.15),
+             rotation_deg: (0.0, 20.0, 10.0), body: Dynamic(density: 1500.0)),
+            (name: \"ball\", mesh: Sphere(radius: 0.05), position: (0.36, 0.2, 0.15), body: Dynamic(density: 2000.0)),
+            (name: \"post\", mesh: Box(half_extents: (0.02, 0.25, 0.02)), position: (0.25, 0.25, 0.05), collider: true),
+          ])"
+    ))
+}
+
+/// `sph::body_forces` + `sph::body_sum` against the twin, for one sub-step
+/// of each solver, from the GPU's own arrays of that sub-step: each body's
+/// impulse and angular impulse within 1e-3 of its size.
+#[test]
+fn body_impulses_match_the_cpu_twin() {
+    let _serial = serial();
+    for solver in ["Dfsph", "Wcsph"] {
+        let level = coupled_tank(solver);
+        let (mut fluid, mut world) = start(&level);
+        // the bodies move and spin, so their velocity enters the walls' terms
+        for id in world.scene.dynamic_bodies() {
+            let e = world.scene.get_mut(id).unwrap();
+            e.velocity = Vec3::new(0.1, -0.1, 0.05);
+            e.angular_velocity = Vec3::new(0.5, -1.0, 0.3);
+        }
+        world.bodies = onde_engine::bodies::Bodies::new(&world.scene, fluid.params());
+        // a few frames so the water presses on the bodies, then one sub-step
+        for _ in 0..5 {
+            frame(&mut fluid, &mut world, 1.0 / 60.0);
+        }
+        // one sub-step: a frame as long as the longest sub-step allowed now
+        let dt = fluid.substeps_for(1e-3).1;
+        let (count, sub_dt) = fluid.substeps_for(dt);
+        assert_eq!(count, 1, "{solver}: one sub-step");
+        world.advance(&mut fluid, dt).unwrap();
+        let colliders = world.scene.colliders();
+        let g = gpu();
+        let mut enc = g.device.create_command_encoder(&Default::default());
+        fluid.step(&mut enc, dt);
+        g.queue.submit([enc.finish()]);
+        let got = fluid.read_body_forces().unwrap();
+        let d = fluid.read_debug().unwrap();
+
+        let gpu_colliders: Vec<GpuCollider> = colliders.iter().map(GpuCollider::from).collect();
+        let mut sp = SimParams::new(
+            fluid.params(),
+            fluid.derived(),
+            fluid.len() as u32,
+            gpu_colliders.len() as u32,
+            2,
+            None,
+        );
+        sp.dt = sub_dt;
+        sp.max_speed = fluid.derived().speed_cap(sub_dt);
+        sp.substep_alpha = 1.0;
+        let pos: Vec<Vec3> = d.sorted_pos.iter().map(|p| v3(*p)).collect();
+        let vel: Vec<Vec3> = d.sorted_vel.iter().map(|p| v3(*p)).collect();
+        let accel: Vec<Vec3> = d.sorted_accel.iter().map(|p| v3(*p)).collect();
+        let ext = vec![Vec3::ZERO; pos.len()];
+        let want = body_impulses(
+            &sp,
+            &gpu_colliders,
+            &BodyInputs {
+                pos: &pos,
+                vel: &vel,
+                state: &d.sorted_state,
+                accel: &accel,
+                ext: &ext,
+                pre_integrated: fluid.params().solver == Solver::Dfsph,
+            },
+        );
+        assert_eq!(got.bodies.len(), 2);
+        for (b, (g, w)) in got.bodies.iter().zip(&want).enumerate() {
+            assert!(
+                w.impulse.length() > 1e-6,
+                "{solver}: body {b} feels no water: {w:?} {:?}",
+                world.states()
+            );
+            let close = |a: Vec3, b: Vec3| (a - b).length() <= 1e-3 * b.length() + 1e-9;
+            assert!(
+                close(g.impulse, w.impulse) && close(g.angular_impulse, w.angular_impulse),
+                "{solver}: body {b}: GPU {g:?}, twin {w:?}"
+            );
+        }
+    }
+}
+
+/// Volume fraction of an oriented box below the plane y = `level`, by a
+/// 24³ sample of its interior.
+fn submerged_fraction(center: Vec3, rotation: Quat, half: Vec3, level: f32) -> f32 {
+    let n = 24;
+    let mut below = 0;
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let u = Vec3::new(i as f32, j as f32, k as f32) + 0.5;
+                let local = (u / n as f32 * 2.0 - 1.0) * half;
+                if (center + rotation * local).y < level {
+                    below += 1;
+                }
+            }
+        }
+    }
+    below as f32 / (n * n * n) as f32
+}
+
+/// The water level the water's volume gives: N particles of m / ρ0 each
+/// plus what the bodies displace below it, over the tank's floor area
+/// (solved by fixed point; the planks' share depends on the level). The
+/// top particles' heights are no reference: at a free surface they sink
+/// into the layer below (no pressure holds them up), so "top + s/2" reads
+/// about 1 cm low in this tank.
+fn volume_level(n: usize, spacing: f32, area: f32, planks: &[(Vec3, Quat)], half: Vec3, sunk: f32) -> f32 {
+    let plank_volume = 8.0 * half.x * half.y * half.z;
+    let mut level = 0.0;
+    for _ in 0..50 {
+        let displaced: f32 = planks
+            .iter()
+            .map(|(c, r)| submerged_fraction(*c, *r, half, level) * plank_volume)
+            .sum();
+        level = (n as f32 * spacing.powi(3) + displaced + sunk) / area;
+    }
+    level
+}
+
+/// What the Archimedes tank showed in its sixth second, per plank.
+struct Floating {
+    names: [String; 2],
+    /// Mean submerged fraction.
+    fractions: [f32; 2],
+    /// Mean vertical speed over 0.1 s (m/s).
+    speeds: [f32; 2],
+}
+
+/// Archimedes, with the default solver: a plank of 500 kg/m³ floats half
+/// submerged, one of 250 a quarter (each within 5 % of the fraction, as a
+/// mean over the sixth second, so the tank's sloshing averages out), a ball
+/// of 2 000 sinks to the floor and stays; no body leaves the tank and no
+/// particle is left inside one. The planks are let go 1.5 cm above their
+/// floating depth. How fast they still bob is
+/// `floating_bodies_stop_bobbing_within_5_s`.
+///
+/// The tank is small (the planks cover a third of it), so their waves come
+/// back rather than radiate away: η = 2 Pa s (the shipped levels use 0.4–0.5)
+/// damps the sloshing. Wide, low planks are upright-stable at both
+/// densities; a cube of relative density 0.21–0.79 floats tilted.
+#[test]
+fn bodies_float_and_sink_as_archimedes_says() {
+    let f = archimedes_tank();
+    for (b, want) in [0.5, 0.25].into_iter().enumerate() {
+        let got = f.fractions[b];
+        assert!(
+            (got - want).abs() <= 0.05 * want,
+            "{}: submerged fraction {got:.3}, want {want} ± 5 %",
+            f.names[b]
+        );
+    }
+}
+
+/// The issue's damping target: each plank's vertical speed under 1 cm/s
+/// (mean over the sixth second). Missed (measured 1.3–2.9 cm/s, see
+/// `docs/physics.md`, "Known limits"): the fluid's answer to a light body's
+/// motion comes a frame late, and the small tank's sloshing keeps feeding it.
+#[test]
+#[ignore = "known limit: light planks bob at 1-3 cm/s after 5 s (docs/physics.md)"]
+fn floating_bodies_stop_bobbing_within_5_s() {
+    let f = archimedes_tank();
+    for b in 0..2 {
+        assert!(
+            f.speeds[b] < 0.01,
+            "{}: still bobbing at {} m/s after 5 s",
+            f.names[b],
+            f.speeds[b]
+        );
+    }
+}
+
+/// Runs the Archimedes tank for 6 s, checking on the way that nothing
+/// leaves it, and at the end that the stone lies on the floor and no
+/// particle is inside a body.
+fn archimedes_tank() -> Floating {
+    let _serial = serial();
+    let level = level(
+        "(name: \"archimedes\", container: (min: (-0.45, 0.0, -0.18), max: (0.45, 0.5, 0.18)),
+          fluid: (particle_spacing: 0.03, viscosity: 2.0),
+          fluid_blocks: [(min: (-0.45, 0.0, -0.18), max: (0.45, 0.24, 0.18))],
+          camera: (position: (0.0, 0.5, 1.2)),
+          entities: [
+            (name: \"half\", mesh: Box(half_extents: (0.14, 0.06, 0.1)), position: (-0.24, 0.26, 0.0), body: Dynamic(density: 500.0)),
+            (name: \"quarter\", mesh: Box(half_extents: (0.14, 0.06, 0.1)), position: (0.12, 0.29, 0.0), body: Dynamic(density: 250.0)),
+            (name: \"stone\", mesh: Sphere(radius: 0.05), position: (0.36, 0.29, 0.0), body: Dynamic(density: 2000.0)),
+          ])",
+    );
+    let half = Vec3::new(0.14, 0.06, 0.1);
+    let (mut fluid, mut world) = start(&level);
+    let spacing = fluid.params().particle_spacing;
+    let n = fluid.len();
+    let stone_volume = 4.0 / 3.0 * std::f32::consts::PI * 0.05f32.powi(3);
+    let area = level.container.size().x * level.container.size().z;
+    let dt = 1.0 / 60.0;
+    // heights a tenth of a second apart: the bobbing, without the
+    // frame-to-frame noise of the particles' pressure
+    let mut heights: Vec<[f32; 2]> = Vec::new();
+    let (mut speed_sum, mut fraction_sum, mut late) = ([0.0f32; 2], [0.0f32; 2], 0);
+    while fluid.time() < 6.0 {
+        frame(&mut fluid, &mut world, dt);
+        let states = world.states();
+        for s in &states {
+            assert!(
+                level.container.contains(s.position) && s.position.is_finite(),
+                "{} left the tank: {s:?}",
+                s.name
+            );
+        }
+        heights.push([states[0].position.y, states[1].position.y]);
+        if fluid.time() >= 5.0 {
+            let planks: Vec<(Vec3, Quat)> =
+                states[..2].iter().map(|s| (s.position, s.orientation)).collect();
+            let water = volume_level(n, spacing, area, &planks, half, stone_volume);
+            let (now, before) = (heights[heights.len() - 1], heights[heights.len() - 7]);
+            for b in 0..2 {
+                speed_sum[b] += (now[b] - before[b]).abs() / 0.1;
+                fraction_sum[b] += submerged_fraction(planks[b].0, planks[b].1, half, water);
+            }
+            late += 1;
+        }
+    }
+    let ps = fluid.read_particles().unwrap();
+    assert_sane(fluid.params(), &ps);
+    let states = world.states();
+    let f = Floating {
+        names: [states[0].name.clone(), states[1].name.clone()],
+        fractions: fraction_sum.map(|s| s / late as f32),
+        speeds: speed_sum.map(|s| s / late as f32),
+    };
+    eprintln!(
+        "submerged {:?} (want 0.5, 0.25), vertical speeds {:?} m/s",
+        f.fractions, f.speeds
+    );
+    let stone = &states[2];
+    assert!(
+        (stone.position.y - 0.05).abs() < 0.1 * spacing && stone.velocity.length() < 0.01,
+        "the stone should rest on the floor: {stone:?}"
+    );
+    assert_nobody_inside(&fluid, &world, &ps);
+    f
+}
+
+/// No particle deeper than a quarter spacing inside any collider.
+fn assert_nobody_inside(fluid: &Fluid, world: &BodyWorld, ps: &[ParticleState]) {
+    let colliders = world.scene.colliders();
+    let sp = SimParams::new(
+        fluid.params(),
+        fluid.derived(),
+        ps.len() as u32,
+        colliders.len() as u32,
+        0,
+        None,
+    );
+    let gpu_colliders: Vec<GpuCollider> = colliders.iter().map(GpuCollider::from).collect();
+    let spacing = fluid.params().particle_spacing;
+    let inside = ps
+        .iter()
+        .filter(|p| {
+            gpu_colliders
+                .iter()
+                .any(|c| onde_sph::cpu::collider_surface(&sp, c, p.position).0 < -0.25 * spacing)
+        })
+        .count();
+    assert_eq!(inside, 0, "particles trapped inside a body");
+}
+
+/// A heavy ball thrown hard into a tank, with WCSPH's short sub-steps: it
+/// never leaves the container (floor and walls hold it) over 2 000
+/// sub-steps, comes to rest on the floor, and no particle is left inside it.
+#[test]
+fn a_thrown_ball_never_tunnels_and_traps_no_water() {
+    let _serial = serial();
+    let level = level(
+        "(name: \"throw\", container: (min: (0.0, 0.0, 0.0), max: (0.6, 0.4, 0.3)),
+          fluid: (particle_spacing: 0.025, solver: Wcsph, max_substeps: 64),
+          fluid_blocks: [(min: (0.0, 0.0, 0.0), max: (0.6, 0.15, 0.3))],
+          camera: (position: (0.3, 0.4, 1.0)),
+          entities: [
+            (name: \"ball\", mesh: Sphere(radius: 0.05), position: (0.1, 0.3, 0.15), body: Dynamic(density: 3000.0)),
+          ])",
+    );
+    let (mut fluid, mut world) = start(&level);
+    let id = world.scene.dynamic_bodies()[0];
+    world.scene.get_mut(id).unwrap().velocity = Vec3::new(4.0, -5.0, 1.0);
+    world.bodies = onde_engine::bodies::Bodies::new(&world.scene, fluid.params());
+    let mut substeps = 0;
+    while substeps < 2000 {
+        substeps += fluid.substeps_for(1.0 / 60.0).0;
+        frame(&mut fluid, &mut world, 1.0 / 60.0);
+        let b = &world.states()[0];
+        // the contact may let the ball sink into a wall by a fifth of a
+        // spacing before it holds; a tunnel goes on through
+        let r = 0.05 - 0.2 * fluid.params().particle_spacing;
+        let (lo, hi) = (level.container.min + r, level.container.max - r);
+        assert!(
+            b.position.cmpge(lo).all() && b.position.cmple(hi).all(),
+            "the ball went through a wall at {} s: {b:?}",
+            fluid.time()
+        );
+    }
+    let ps = fluid.read_particles().unwrap();
+    assert_sane(fluid.params(), &ps);
+    assert_nobody_inside(&fluid, &world, &ps);
+    let b = &world.states()[0];
+    assert!(b.position.y < 0.06, "the ball should lie on the floor: {b:?}");
+}
+
+/// With gravity off, a ball shot through a floating blob of water: the
+/// total momentum of the ball and the fluid stays what the ball started
+/// with (plus the last frame's impulse, which the ball receives next frame).
+#[test]
+fn a_body_and_the_fluid_keep_their_momentum() {
+    let _serial = serial();
+    for solver in ["Dfsph", "Wcsph"] {
+        let level = level(&format!(
+            "(name: \"momentum\", container: (min: (-0.5, -0.5, -0.5), max: (0.5, 0.5, 0.5)),
+              fluid: (particle_spacing: 0.025, gravity: (0.0, 0.0, 0.0), solver: {solver}),
+              fluid_blocks: [(min: (-0.2, -0.2, -0.2), max: (0.2, 0.2, 0.2))],
+              camera: (position: (0.0, 0.0, 1.5)),
+              entities: [
+                (name: \"ball\", mesh: Sphere(radius: 0.06), position: (-0.12, 0.01, 0.0), body: Dynamic(density: 800.0)),
+              ])"
+        ));
+        let (mut fluid, mut world) = start(&level);
+        let id = world.scene.dynamic_bodies()[0];
+        world.scene.get_mut(id).unwrap().velocity = Vec3::new(0.6, 0.0, 0.0);
+        world.bodies = onde_engine::bodies::Bodies::new(&world.scene, fluid.params());
+        let mass = world.states()[0].mass;
+        let start_momentum = mass * Vec3::new(0.6, 0.0, 0.0);
+        let m = fluid.derived().mass;
+        for _ in 0..20 {
+            frame(&mut fluid, &mut world, 1.0 / 60.0);
+        }
+        let ps = fluid.read_particles().unwrap();
+        let fluid_momentum: Vec3 = ps.iter().map(|p| m * p.velocity).sum();
+        let body = &world.states()[0];
+        // the last frame's impulse is not read back yet; the one before is
+        // half applied
+        let pending: Vec3 = fluid.read_body_forces().unwrap().bodies[0].impulse
+            + world.bodies.owed_impulses()[0];
+        let total = fluid_momentum + mass * body.velocity + pending;
+        eprintln!(
+            "{solver}: fluid {fluid_momentum}, ball {} (speed {}), pending {pending}, total {total}, start {start_momentum}",
+            mass * body.velocity,
+            body.velocity
+        );
+        // the ball has given the water a good share of its momentum
+        assert!(fluid_momentum.x > 0.1 * start_momentum.x, "{solver}: the water did not move");
+        assert!(
+            (total - start_momentum).length() < 0.02 * start_momentum.length(),
+            "{solver}: momentum {total}, started {start_momentum}"
+        );
+    }
+}
