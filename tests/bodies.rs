@@ -162,7 +162,14 @@ fn submerged_fraction(center: Vec3, rotation: Quat, half: Vec3, level: f32) -> f
 /// top particles' heights are no reference: at a free surface they sink
 /// into the layer below (no pressure holds them up), so "top + s/2" reads
 /// about 1 cm low in this tank.
-fn volume_level(n: usize, spacing: f32, area: f32, planks: &[(Vec3, Quat)], half: Vec3, sunk: f32) -> f32 {
+fn volume_level(
+    n: usize,
+    spacing: f32,
+    area: f32,
+    planks: &[(Vec3, Quat)],
+    half: Vec3,
+    sunk: f32,
+) -> f32 {
     let plank_volume = 8.0 * half.x * half.y * half.z;
     let mut level = 0.0;
     for _ in 0..50 {
@@ -266,8 +273,10 @@ fn archimedes_tank() -> Floating {
         }
         heights.push([states[0].position.y, states[1].position.y]);
         if fluid.time() >= 5.0 {
-            let planks: Vec<(Vec3, Quat)> =
-                states[..2].iter().map(|s| (s.position, s.orientation)).collect();
+            let planks: Vec<(Vec3, Quat)> = states[..2]
+                .iter()
+                .map(|s| (s.position, s.orientation))
+                .collect();
             let water = volume_level(n, spacing, area, &planks, half, stone_volume);
             let (now, before) = (heights[heights.len() - 1], heights[heights.len() - 7]);
             for b in 0..2 {
@@ -360,7 +369,10 @@ fn a_thrown_ball_never_tunnels_and_traps_no_water() {
     assert_sane(fluid.params(), &ps);
     assert_nobody_inside(&fluid, &world, &ps);
     let b = &world.states()[0];
-    assert!(b.position.y < 0.06, "the ball should lie on the floor: {b:?}");
+    assert!(
+        b.position.y < 0.06,
+        "the ball should lie on the floor: {b:?}"
+    );
 }
 
 /// With gravity off, a ball shot through a floating blob of water: the
@@ -394,8 +406,8 @@ fn a_body_and_the_fluid_keep_their_momentum() {
         let body = &world.states()[0];
         // the last frame's impulse is not read back yet; the one before is
         // half applied
-        let pending: Vec3 = fluid.read_body_forces().unwrap().bodies[0].impulse
-            + world.bodies.owed_impulses()[0];
+        let pending: Vec3 =
+            fluid.read_body_forces().unwrap().bodies[0].impulse + world.bodies.owed_impulses()[0];
         let total = fluid_momentum + mass * body.velocity + pending;
         eprintln!(
             "{solver}: fluid {fluid_momentum}, ball {} (speed {}), pending {pending}, total {total}, start {start_momentum}",
@@ -403,7 +415,10 @@ fn a_body_and_the_fluid_keep_their_momentum() {
             body.velocity
         );
         // the ball has given the water a good share of its momentum
-        assert!(fluid_momentum.x > 0.1 * start_momentum.x, "{solver}: the water did not move");
+        assert!(
+            fluid_momentum.x > 0.1 * start_momentum.x,
+            "{solver}: the water did not move"
+        );
         assert!(
             (total - start_momentum).length() < 0.02 * start_momentum.length(),
             "{solver}: momentum {total}, started {start_momentum}"

@@ -18,6 +18,7 @@ fn entity(name: &str, mesh: MeshKind, position: Vec3) -> EntityDesc {
         collider: false,
         movable: false,
         body: Default::default(),
+        velocity: Vec3::ZERO,
     }
 }
 

@@ -9,8 +9,8 @@ use std::path::Path;
 
 use common::{assert_level_sane as assert_sane, gpu};
 use glam::Vec3;
-use onde_engine::fluid::{Controls, SizeOptions, SphHook, build_fluid};
 use onde_engine::bodies::BodyWorld;
+use onde_engine::fluid::{Controls, SizeOptions, SphHook, build_fluid};
 use onde_engine::headless::{HeadlessOptions, run_headless};
 use onde_engine::level::parse_level;
 use onde_engine::{FluidHook, InteractionState, Level, Scene, available_levels, load_level};
@@ -48,7 +48,9 @@ fn every_shipped_level_runs_headless() {
             frame_dt: 1.0 / 60.0,
             ..Default::default()
         };
-        let summary = run_headless(&g.device, &g.queue, &mut fluid, &mut world(&fluid, &scene), &opts, |_| {}).unwrap();
+        let mut bodies = world(&fluid, &scene);
+        let summary =
+            run_headless(&g.device, &g.queue, &mut fluid, &mut bodies, &opts, |_| {}).unwrap();
         assert_eq!(summary.frames, 200);
         // every frame simulates its 1/60 s, capped sub-steps or not
         assert!(
@@ -207,7 +209,9 @@ fn headless_stats_and_exports_agree_with_the_particles() {
         stats: Some(stats.clone()),
         size: SizeOptions::default(),
     };
-    let summary = run_headless(&g.device, &g.queue, &mut fluid, &mut world(&fluid, &scene), &opts, |_| {}).unwrap();
+    let mut bodies = world(&fluid, &scene);
+    let summary =
+        run_headless(&g.device, &g.queue, &mut fluid, &mut bodies, &opts, |_| {}).unwrap();
     assert_eq!(summary.exported, 2);
     let text = std::fs::read_to_string(&stats).unwrap();
     let lines: Vec<serde_json::Value> = text
@@ -265,7 +269,9 @@ fn unwritable_export_folder_fails_before_anything_is_written() {
         stats: Some(stats.clone()),
         size: SizeOptions::default(),
     };
-    let err = run_headless(&g.device, &g.queue, &mut fluid, &mut world(&fluid, &scene), &opts, |_| {}).unwrap_err();
+    let mut bodies = world(&fluid, &scene);
+    let err =
+        run_headless(&g.device, &g.queue, &mut fluid, &mut bodies, &opts, |_| {}).unwrap_err();
     assert!(err.to_string().contains("--export-dir"), "{err}");
     assert!(!stats.exists() && !stats.with_extension("jsonl.part").exists());
     assert_eq!(fluid.time(), 0.0, "the fluid ran anyway");

@@ -90,7 +90,7 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     let run = |hook: &mut SphHook, n: u32| {
         for _ in 0..n {
             let mut enc = g.device.create_command_encoder(&Default::default());
-            hook.step(&mut enc, &scene, 1.0 / 30.0, &interaction);
+            hook.step(&mut enc, &mut scene.clone(), 1.0 / 30.0, &interaction);
             g.queue.submit([enc.finish()]);
         }
         let ps = hook.fluid().unwrap().read_particles().unwrap();

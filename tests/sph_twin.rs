@@ -223,6 +223,9 @@ fn game_frame(solver: onde_sph::Solver) {
         rotation,
         prev_center: from,
         velocity: (to - from) / dt,
+        // a spin, so the walls' velocity at a point enters the comparison
+        angular_velocity: Vec3::new(0.3, 2.0, -0.5),
+        coupled: false,
     };
     let colliders = [
         moving(

@@ -11,8 +11,8 @@ use std::process::ExitCode;
 
 use anyhow::Context as _;
 use clap::Parser;
-use onde_engine::fluid::{ColorMode, Controls, SizeOptions, SphHook, build_fluid};
 use onde_engine::bodies::BodyWorld;
+use onde_engine::fluid::{ColorMode, Controls, SizeOptions, SphHook, build_fluid};
 use onde_engine::headless::{HeadlessOptions, check_outputs, run_headless};
 use onde_engine::level::{MAX_LEVEL_PARTICLES, shown};
 use onde_engine::{AppOptions, DEFAULT_LEVEL, Scene, load_level, resolve_level};
@@ -314,10 +314,17 @@ fn headless(cli: &Cli, path: &std::path::Path, size: SizeOptions) -> anyhow::Res
         "{bar:40} {pos}/{len} frames, {msg} [{elapsed} < {eta}]",
     );
     let mut world = BodyWorld::new(scene, fluid.params());
-    let result = run_headless(&gpu.device, &gpu.queue, &mut fluid, &mut world, &opts, |f| {
-        bar.set_message(format!("t = {:.2} s", f.time));
-        bar.inc(1);
-    });
+    let result = run_headless(
+        &gpu.device,
+        &gpu.queue,
+        &mut fluid,
+        &mut world,
+        &opts,
+        |f| {
+            bar.set_message(format!("t = {:.2} s", f.time));
+            bar.inc(1);
+        },
+    );
     bar.finish_and_clear();
     let summary = result?;
     println!("{summary}");

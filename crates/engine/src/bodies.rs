@@ -284,7 +284,12 @@ impl Bodies {
             b.reset_torques(false);
             let mut f = *force;
             if let Some(target) = e.drag_target {
-                f += drag_force(b.mass(), self.gravity, target - g(b.translation()), g(b.linvel()));
+                f += drag_force(
+                    b.mass(),
+                    self.gravity,
+                    target - g(b.translation()),
+                    g(b.linvel()),
+                );
             }
             let wake = f.length_squared() > 0.0 || e.drag_target.is_some();
             b.add_force(v(f), wake);

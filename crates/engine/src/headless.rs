@@ -416,8 +416,9 @@ pub fn soak(
             .states()
             .iter()
             .filter(|b| {
-                !(b.position.is_finite() && b.velocity.is_finite())
-                    || !container.contains(b.position)
+                !(b.position.is_finite()
+                    && b.velocity.is_finite()
+                    && container.contains(b.position))
             })
             .count();
         s.body_faults = s.body_faults.max(body_faults);

@@ -128,6 +128,12 @@ pub fn render_game(
         queue.submit([encoder.finish()]);
         renderer.fetch_timing();
         game.end_frame();
+        // one frame in flight, as a window's presentation keeps it: the
+        // fluid's read-backs (its time step, the bodies' forces) then come
+        // a frame late, not however many frames the CPU ran ahead
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .context("waiting for a frame")?;
     }
     target.read(device)
 }

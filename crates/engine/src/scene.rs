@@ -52,7 +52,7 @@ impl Entity {
             collider: d.collider || d.is_dynamic(),
             movable: d.movable || d.body != Body::Static,
             prev_position: d.position,
-            velocity: Vec3::ZERO,
+            velocity: d.velocity,
             angular_velocity: Vec3::ZERO,
             body: d.body,
             drag_target: None,

@@ -222,11 +222,8 @@ impl BodyCoupling {
             let Some((bodies, simulated, time)) = slot.pending.take() else {
                 continue;
             };
-            let (busy, latest, buffer) = (
-                slot.busy.clone(),
-                self.latest.clone(),
-                slot.buffer.clone(),
-            );
+            let (busy, latest, buffer) =
+                (slot.busy.clone(), self.latest.clone(), slot.buffer.clone());
             let bytes = 32 * bodies as u64;
             slot.buffer
                 .slice(..bytes)

@@ -7,11 +7,11 @@ use std::time::Instant;
 use onde_sph::{DFSPH_STAGES, Fluid, FluidError, FluidParams, Pointer, StepReport};
 
 use super::build::build_fluid;
-use crate::bodies::{Bodies, advance_bodies};
 use super::controls::{Controls, FrameTimes};
 use super::panel::{PanelInput, panel};
 use super::spheres::{FluidStyle, SpheresRenderer};
 use super::surface::{SurfaceRenderer, SurfaceStyle};
+use crate::bodies::{Bodies, advance_bodies};
 use crate::hook::{FluidHook, FrameInput, InteractionState, Mode};
 use crate::level::Level;
 use crate::render::{FrameContext, Renderer};
@@ -155,6 +155,12 @@ impl SphHook {
             return;
         };
         fluid.fetch_timings();
+        // collect the read-backs the GPU has finished (never waits): where
+        // the last frame is done, the bodies' forces are a frame late, as
+        // in headless runs, not two
+        if let Some(device) = &self.device {
+            let _ = device.poll(wgpu::PollType::Poll);
+        }
         self.times.stage_names = fluid.stages();
         self.times.stages = fluid.stage_timings().map(|ms| {
             let mut a = [0.0; DFSPH_STAGES.len()];

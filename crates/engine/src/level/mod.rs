@@ -20,6 +20,9 @@ pub use library::{
     builtin_path, level_dirs, level_entries, load_level, resolve_level, set_level_dirs,
 };
 
+/// The fastest a level may start a body (m/s).
+pub const MAX_BODY_SPEED: f32 = 50.0;
+
 /// Most particles a level may ask for (a guard against a typo in a spacing).
 pub const MAX_LEVEL_PARTICLES: usize = 2_000_000;
 
@@ -147,6 +150,10 @@ pub struct EntityDesc {
     /// Static (the default), kinematic or dynamic.
     #[serde(default)]
     pub body: Body,
+    /// A dynamic body's velocity when the level starts (m/s): a crate
+    /// thrown in as the level opens.
+    #[serde(default)]
+    pub velocity: Vec3,
 }
 
 impl EntityDesc {
@@ -273,6 +280,17 @@ impl Level {
             if ![r, g, b].iter().all(|v| (0.0..=1.0).contains(v)) {
                 return Err(format!("{what}: color components must be in 0..=1"));
             }
+            if !(e.velocity.is_finite() && e.velocity.length() <= MAX_BODY_SPEED) {
+                return Err(format!(
+                    "{what}: velocity {:?} must be finite and at most {MAX_BODY_SPEED} m/s",
+                    e.velocity.to_array()
+                ));
+            }
+            if e.velocity != Vec3::ZERO && !e.is_dynamic() {
+                return Err(format!(
+                    "{what}: only a dynamic body can start with a velocity"
+                ));
+            }
             if let Body::Dynamic { density } = e.body {
                 if !BODY_DENSITY_RANGE.contains(&density) {
                     return Err(format!(
@@ -282,9 +300,7 @@ impl Level {
                     ));
                 }
                 if matches!(e.mesh, MeshKind::Plane { .. }) {
-                    return Err(format!(
-                        "{what}: a dynamic body must be a box or a sphere"
-                    ));
+                    return Err(format!("{what}: a dynamic body must be a box or a sphere"));
                 }
                 if !c.contains(e.position) {
                     return Err(format!(

@@ -18,7 +18,8 @@ use crate::sort::{RadixSort, SortBinding};
 use crate::stage::{DFSPH_STAGES, STAGES, Stage};
 use crate::timing::PassTimer;
 use crate::validate::{
-    check_device, num_bodies, validate_colliders, validate_forces, validate_particles, validate_pointer,
+    check_device, num_bodies, validate_colliders, validate_forces, validate_particles,
+    validate_pointer,
 };
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_SUBSTEPS, Particle, Pointer, Solver,
@@ -236,9 +237,10 @@ impl Fluid {
     pub fn substep_bound(&self, dt: f32) -> f32 {
         // the newest read-back, as `step` will use it: what this promises
         // is what the next `step` does
-        let v_max = self.dfsph.as_ref().map_or(0.0, |d| {
-            d.stats.latest().map_or(d.v_max, |s| s.max_speed)
-        });
+        let v_max = self
+            .dfsph
+            .as_ref()
+            .map_or(0.0, |d| d.stats.latest().map_or(d.v_max, |s| s.max_speed));
         self.derived.substep_bound(v_max, dt)
     }
 
@@ -386,7 +388,8 @@ impl Fluid {
     /// Blocking read-back of the impulses the last frame gave the bodies
     /// (tests).
     pub fn read_body_forces(&self) -> Result<BodyForces, FluidError> {
-        let pairs: Vec<[f32; 4]> = crate::read_buffer(&self.device, &self.queue, &self.bodies.impulses)?;
+        let pairs: Vec<[f32; 4]> =
+            crate::read_buffer(&self.device, &self.queue, &self.bodies.impulses)?;
         let n = num_bodies(&self.colliders);
         Ok(BodyForces::from_gpu(&pairs[..2 * n], 0.0, self.time))
     }
