@@ -63,8 +63,9 @@ fn every_shipped_level_parses_and_builds_a_scene() {
             "{name}: has a floor plane"
         );
         assert!(!scene.colliders().is_empty(), "{name}: has a collider");
+        // a dragged collider or a dynamic body (both movable colliders)
         assert!(
-            level.entities.iter().any(|e| e.movable && e.collider),
+            scene.entities.iter().any(|e| e.movable && e.collider),
             "{name}: has a movable collider"
         );
         // the camera starts outside the container and looks at it
