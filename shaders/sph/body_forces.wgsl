@@ -55,6 +55,9 @@ fn constraint_dv(b: u32, i: u32, p0: vec3<f32>) -> vec3<f32> {
     var dv = vec3<f32>(0.0);
     for (var c = 0u; c < params.num_colliders; c++) {
         let col = colliders[c];
+        if collider_far(col, p) {
+            continue;
+        }
         let s = collider_surface(col, p);
         if s.dist < 0.0 {
             p -= s.dist * s.normal;

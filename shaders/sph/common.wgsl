@@ -208,6 +208,21 @@ fn collider_center(c: Collider) -> vec3<f32> {
     return mix(c.prev_center, c.center, params.substep_alpha);
 }
 
+// Whether p is beyond every term of collider c: farther than 2h from its
+// bounding sphere, where wall_phi, wall_g and the constraint are all exactly
+// zero, so skipping it changes no bit. With many bodies most of a particle's
+// colliders are far, and the full surface distance (a quaternion rotation for
+// a box) was most of a pass's cost.
+fn collider_far(c: Collider, p: vec3<f32>) -> bool {
+    var bound = c.half_extents.x;
+    if c.kind == 0u {
+        bound = length(c.half_extents);
+    }
+    let d = p - collider_center(c);
+    let reach = bound + 2.0 * params.h;
+    return dot(d, d) > reach * reach;
+}
+
 // The solid's velocity at x: its centre's plus the spin's.
 fn collider_point_velocity(c: Collider, x: vec3<f32>) -> vec3<f32> {
     return c.velocity + cross(c.angular_velocity, x - collider_center(c));
@@ -264,6 +279,9 @@ fn wall_density_fraction(p: vec3<f32>) -> f32 {
     var empty = (1.0 - wall_phi(lo.x)) * (1.0 - wall_phi(lo.y)) * (1.0 - wall_phi(lo.z))
               * (1.0 - wall_phi(hi.x)) * (1.0 - wall_phi(hi.y)) * (1.0 - wall_phi(hi.z));
     for (var c = 0u; c < params.num_colliders; c++) {
+        if collider_far(colliders[c], p) {
+            continue;
+        }
         let s = collider_surface(colliders[c], p);
         empty *= 1.0 - wall_phi(s.dist / h);
     }
@@ -286,6 +304,9 @@ fn wall_sum_fraction(p: vec3<f32>) -> f32 {
     var phi = wall_phi(lo.x) + wall_phi(lo.y) + wall_phi(lo.z)
             + wall_phi(hi.x) + wall_phi(hi.y) + wall_phi(hi.z);
     for (var c = 0u; c < params.num_colliders; c++) {
+        if collider_far(colliders[c], p) {
+            continue;
+        }
         let s = collider_surface(colliders[c], p);
         phi += wall_phi(s.dist / h);
     }
@@ -299,6 +320,9 @@ fn wall_sum_gradient(p: vec3<f32>) -> vec3<f32> {
     let k = 2.0 / h;
     var g = k * vec3<f32>(wall_g(hi.x) - wall_g(lo.x), wall_g(hi.y) - wall_g(lo.y), wall_g(hi.z) - wall_g(lo.z));
     for (var c = 0u; c < params.num_colliders; c++) {
+        if collider_far(colliders[c], p) {
+            continue;
+        }
         let s = collider_surface(colliders[c], p);
         g -= k * wall_g(s.dist / h) * s.normal;
     }
@@ -333,6 +357,9 @@ fn wall_terms(p: vec3<f32>) -> WallTerms {
     }
     for (var c = 0u; c < params.num_colliders; c++) {
         let col = colliders[c];
+        if collider_far(col, p) {
+            continue;
+        }
         let s = collider_surface(col, p);
         let delta = s.dist / h;
         let phi = wall_phi(delta);
@@ -368,6 +395,9 @@ fn constrain(p_in: vec3<f32>, v_in: vec3<f32>) -> Constrained {
     var v = v_in;
     for (var c = 0u; c < params.num_colliders; c++) {
         let col = colliders[c];
+        if collider_far(col, p) {
+            continue;
+        }
         let s = collider_surface(col, p);
         if s.dist < 0.0 {
             p -= s.dist * s.normal;
