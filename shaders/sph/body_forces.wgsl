@@ -47,28 +47,11 @@ fn velocity_before_constraints(i: u32, p: vec3<f32>) -> vec3<f32> {
     return v;
 }
 
-// The velocity change body b's constraint gave slot i: constrain() replayed,
-// colliders in the same order.
+// The velocity change body b's constraint gave slot i: integrate's
+// constraints replayed from the same velocity.
 fn constraint_dv(b: u32, i: u32, p0: vec3<f32>) -> vec3<f32> {
-    var v = velocity_before_constraints(i, p0);
-    var p = p0 + v * params.dt;
-    var dv = vec3<f32>(0.0);
-    for (var c = 0u; c < params.num_colliders; c++) {
-        let col = colliders[c];
-        if collider_far(col, p) {
-            continue;
-        }
-        let s = collider_surface(col, p);
-        if s.dist < 0.0 {
-            p -= s.dist * s.normal;
-            let after = collide(v, s.normal, collider_point_velocity(col, p));
-            if c == b {
-                dv += after - v;
-            }
-            v = after;
-        }
-    }
-    return dv;
+    let v = velocity_before_constraints(i, p0);
+    return constrain_watching(p0 + v * params.dt, v, b).watched_dv;
 }
 
 @compute @workgroup_size(64)

@@ -384,15 +384,25 @@ fn collide(v: vec3<f32>, n: vec3<f32>, wall_velocity: vec3<f32>) -> vec3<f32> {
 }
 
 // The hard constraints: colliders, then the container last, so whatever the
-// colliders did, nothing leaves the box. Returns the new position and velocity.
+// colliders did, nothing leaves the box. Returns the new position and
+// velocity, and the velocity change collider `watched` gave (sph::body_forces
+// replays the constraints to find a body's share; NO_COLLIDER watches none).
 struct Constrained {
     p: vec3<f32>,
     v: vec3<f32>,
+    watched_dv: vec3<f32>,
 }
 
+const NO_COLLIDER: u32 = 0xffffffffu;
+
 fn constrain(p_in: vec3<f32>, v_in: vec3<f32>) -> Constrained {
+    return constrain_watching(p_in, v_in, NO_COLLIDER);
+}
+
+fn constrain_watching(p_in: vec3<f32>, v_in: vec3<f32>, watched: u32) -> Constrained {
     var p = p_in;
     var v = v_in;
+    var dv = vec3<f32>(0.0);
     for (var c = 0u; c < params.num_colliders; c++) {
         let col = colliders[c];
         if collider_far(col, p) {
@@ -401,7 +411,11 @@ fn constrain(p_in: vec3<f32>, v_in: vec3<f32>) -> Constrained {
         let s = collider_surface(col, p);
         if s.dist < 0.0 {
             p -= s.dist * s.normal;
-            v = collide(v, s.normal, collider_point_velocity(col, p));
+            let after = collide(v, s.normal, collider_point_velocity(col, p));
+            if c == watched {
+                dv += after - v;
+            }
+            v = after;
         }
     }
     for (var k = 0; k < 3; k++) {
@@ -418,7 +432,7 @@ fn constrain(p_in: vec3<f32>, v_in: vec3<f32>) -> Constrained {
             v = collide(v, n, vec3<f32>(0.0));
         }
     }
-    return Constrained(p, v);
+    return Constrained(p, v, dv);
 }
 
 fn pointer_accel(p: vec3<f32>) -> vec3<f32> {

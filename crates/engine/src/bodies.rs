@@ -213,15 +213,6 @@ impl Bodies {
         }
     }
 
-    /// How many dynamic bodies there are.
-    pub fn len(&self) -> usize {
-        self.dynamic.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.dynamic.is_empty()
-    }
-
     /// Takes in what the fluid gave the bodies in a frame. The force that
     /// acts until the next one arrives is the mean over this frame and the
     /// one before: the fluid's answer to a body's motion is a frame late,

@@ -4,8 +4,8 @@
 use glam::Vec3;
 
 use super::grid::v3;
-use super::passes::{collide, pointer_accel};
-use super::walls::{collider_point_velocity, collider_surface, wall_density_fraction};
+use super::passes::{constrain_watching, pointer_accel};
+use super::walls::{collider_surface, wall_density_fraction};
 use crate::BodyImpulse;
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::kernel;
@@ -34,6 +34,8 @@ fn body_share(sp: &SimParams, colliders: &[GpuCollider], b: usize, p: Vec3) -> V
     empty * g / (1.0 - kernel::wall_phi(dist / sp.h))
 }
 
+/// The velocity change body `b`'s constraint gave slot `i`: integrate's
+/// constraints replayed from the same velocity.
 fn constraint_dv(
     sp: &SimParams,
     colliders: &[GpuCollider],
@@ -51,20 +53,7 @@ fn constraint_dv(
     if speed > sp.max_speed {
         v *= sp.max_speed / speed;
     }
-    let mut p = p0 + v * sp.dt;
-    let mut dv = Vec3::ZERO;
-    for (c, col) in colliders.iter().enumerate() {
-        let (dist, n) = collider_surface(sp, col, p);
-        if dist < 0.0 {
-            p -= dist * n;
-            let after = collide(sp, v, n, collider_point_velocity(sp, col, p));
-            if c == b {
-                dv += after - v;
-            }
-            v = after;
-        }
-    }
-    dv
+    constrain_watching(sp, colliders, p0 + v * sp.dt, v, Some(b)).2
 }
 
 /// The impulse and angular impulse (about each body's centre) the fluid

@@ -86,12 +86,29 @@ pub fn integrate(
 
 /// `constrain` in `shaders/sph/common.wgsl`: colliders, then the container.
 pub fn constrain(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) -> (Vec3, Vec3) {
-    let (mut p, mut v) = (p, v);
-    for c in colliders {
+    let (p, v, _) = constrain_watching(sp, colliders, p, v, None);
+    (p, v)
+}
+
+/// `constrain_watching`: [`constrain`], and the velocity change collider
+/// `watched` gave.
+pub fn constrain_watching(
+    sp: &SimParams,
+    colliders: &[GpuCollider],
+    p: Vec3,
+    v: Vec3,
+    watched: Option<usize>,
+) -> (Vec3, Vec3, Vec3) {
+    let (mut p, mut v, mut dv) = (p, v, Vec3::ZERO);
+    for (i, c) in colliders.iter().enumerate() {
         let s = collider_surface(sp, c, p);
         if s.0 < 0.0 {
             p -= s.0 * s.1;
-            v = collide(sp, v, s.1, collider_point_velocity(sp, c, p));
+            let after = collide(sp, v, s.1, collider_point_velocity(sp, c, p));
+            if watched == Some(i) {
+                dv += after - v;
+            }
+            v = after;
         }
     }
     let (lo, hi) = (v3(sp.box_min), v3(sp.box_max));
@@ -105,10 +122,10 @@ pub fn constrain(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) ->
             v = collide(sp, v, -Vec3::AXES[k], Vec3::ZERO);
         }
     }
-    (p, v)
+    (p, v, dv)
 }
 
-pub(crate) fn collide(sp: &SimParams, v: Vec3, n: Vec3, wall_velocity: Vec3) -> Vec3 {
+fn collide(sp: &SimParams, v: Vec3, n: Vec3, wall_velocity: Vec3) -> Vec3 {
     let rel = v - wall_velocity;
     let vn = rel.dot(n);
     if vn >= 0.0 {

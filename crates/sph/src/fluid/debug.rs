@@ -7,7 +7,7 @@ use super::Fluid;
 use crate::gpu_types::GpuSolverHead;
 use crate::readback::read_buffer;
 use crate::solver_stats::HEAD_BYTES;
-use crate::{FluidError, ParticleState};
+use crate::{BodyForces, FluidError, ParticleState};
 
 /// Internal buffers of the last sub-step, read back for tests.
 #[derive(Clone, Debug, Default)]
@@ -67,6 +67,14 @@ impl Fluid {
             sorted_vel: self.read(&b.sorted_vel)?,
             solver_head: bytemuck::pod_read_unaligned(&head[..HEAD_BYTES as usize]),
         })
+    }
+
+    /// Blocking read-back of the impulses the last frame gave the bodies
+    /// (tests; the frame's own come through [`Fluid::body_forces`]).
+    pub fn read_body_forces(&self) -> Result<BodyForces, FluidError> {
+        let pairs: Vec<[f32; 4]> = self.read(&self.bodies.impulses)?;
+        let n = crate::validate::num_bodies(&self.colliders);
+        Ok(BodyForces::from_gpu(&pairs[..2 * n], 0.0, self.time))
     }
 
     fn read<T: bytemuck::Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, FluidError> {

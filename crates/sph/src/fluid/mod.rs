@@ -385,15 +385,6 @@ impl Fluid {
         self.bodies.take()
     }
 
-    /// Blocking read-back of the impulses the last frame gave the bodies
-    /// (tests).
-    pub fn read_body_forces(&self) -> Result<BodyForces, FluidError> {
-        let pairs: Vec<[f32; 4]> =
-            crate::read_buffer(&self.device, &self.queue, &self.bodies.impulses)?;
-        let n = num_bodies(&self.colliders);
-        Ok(BodyForces::from_gpu(&pairs[..2 * n], 0.0, self.time))
-    }
-
     /// GPU milliseconds per stage ([`Fluid::stages`] order) of one sub-step
     /// of a recent frame; `None` where the adapter has no timestamp queries.
     pub fn stage_timings(&self) -> Option<Vec<f32>> {
