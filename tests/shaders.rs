@@ -244,14 +244,48 @@ fn fluid_view_layout_matches_wgsl() {
             proj,
             inv_proj,
             viewport,
+            target_size,
+            absorption,
             radius,
             mode,
             rest_density,
-            blur_scale,
-            blur_dir,
+            filter_radius,
+            filter_range,
+            particle_volume,
+            debug,
             _pad
         ]
     );
+}
+
+/// The surface's shaders read the main pass's depth: composed for a
+/// multisampled main pass, and for OpenGL (no depth loads), they validate
+/// too, and say what they were composed for.
+#[test]
+fn surface_shaders_validate_for_a_multisampled_main_pass() {
+    use onde_engine::fluid::surface::composed_for;
+    for shader in [
+        render_shaders::FLUID_SPLAT,
+        render_shaders::FLUID_FILTER,
+        render_shaders::FLUID_NORMALS,
+        render_shaders::FLUID_COMPOSITE,
+    ] {
+        for loads in [true, false] {
+            let source = composed_for(&shader, 4, loads);
+            assert!(
+                source.contains("alias SceneDepth = texture_depth_multisampled_2d;"),
+                "{}: the depth type was not swapped",
+                shader.label
+            );
+            assert_eq!(
+                source.contains("return textureLoad(t, p, 0);"),
+                loads,
+                "{}: the depth load was not swapped",
+                shader.label
+            );
+            validate(shader.label, &source);
+        }
+    }
 }
 
 #[test]

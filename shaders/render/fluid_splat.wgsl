@@ -1,9 +1,11 @@
 // render::fluid_splat — first pass of the screen-space fluid: each particle
 // as a camera-facing sphere impostor. `fs_depth` keeps the nearest sphere's
-// view distance and a shading attribute (speed or density error) per pixel;
-// `fs_thickness` adds up how much water each pixel looks through.
+// view distance and a shading attribute (speed, density error or pressure)
+// per pixel; `fs_thickness` adds up how much water each pixel looks through.
+// Both drop what lies behind the opaque scene, so water behind a wall
+// neither shows nor tints the water in front of it.
 
-@group(0) @binding(0) var<uniform> fv: FluidView;
+@group(1) @binding(0) var scene_depth: SceneDepth;
 
 struct SplatOut {
     @builtin(position) clip: vec4<f32>,
@@ -52,6 +54,12 @@ fn splat(vi: u32, position: vec4<f32>, velocity: vec4<f32>, radius: f32) -> Spla
     return out;
 }
 
+// whether view-space point v lies behind the opaque scene at fragment `frag`
+fn hidden(v: vec3<f32>, frag: vec2<f32>) -> bool {
+    let clip = fv.proj * vec4<f32>(v, 1.0);
+    return clip.z / clip.w > scene_depth_at(scene_depth, target_pixel(frag));
+}
+
 struct DepthOut {
     // view distance (m) (see encode_surface in render/fluid_common.wgsl), attribute
     @location(0) value: vec4<f32>,
@@ -65,6 +73,9 @@ fn fs_depth(in: SplatOut) -> DepthOut {
         discard;
     }
     let surface = in.center_view + vec3<f32>(0.0, 0.0, sqrt(1.0 - d2) * fv.radius);
+    if hidden(surface, in.clip.xy) {
+        discard;
+    }
     let clip = fv.proj * vec4<f32>(surface, 1.0);
     var out: DepthOut;
     out.value = encode_surface(-surface.z, in.shade);
@@ -72,12 +83,18 @@ fn fs_depth(in: SplatOut) -> DepthOut {
     return out;
 }
 
+// ∫ exp(-4 |u|²) over the unit disc, π (1 - e⁻⁴) / 4
+const FOOTPRINT: f32 = 0.7710;
+
 @fragment
 fn fs_thickness(in: SplatOut) -> @location(0) vec4<f32> {
     let d2 = dot(in.uv, in.uv);
-    if d2 > 1.0 {
+    if d2 > 1.0 || hidden(in.center_view, in.clip.xy) {
         discard;
     }
-    // a Gaussian footprint holding about one particle's chord (m)
-    return vec4<f32>(2.0 * fv.radius * exp(-4.0 * d2), 0.0, 0.0, 0.0);
+    // a Gaussian footprint whose integral over the splat's area is the
+    // particle's volume, so the sum is the water's length along the ray (m)
+    let r = 2.0 * fv.radius;
+    let peak = fv.particle_volume / (FOOTPRINT * r * r);
+    return vec4<f32>(peak * exp(-4.0 * d2), 0.0, 0.0, 0.0);
 }

@@ -76,7 +76,7 @@ struct Cli {
     #[arg(long, requires = "headless")]
     stats: Option<PathBuf>,
     /// The water's colour: speed, density, water or pressure (the panel can change it).
-    #[arg(long, default_value = "speed", value_parser = parse_color)]
+    #[arg(long, default_value = "water", value_parser = parse_color)]
     color: ColorMode,
 }
 

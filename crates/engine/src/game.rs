@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::camera::Camera;
 use crate::hook::{FluidHook, FrameInput, InteractionState};
 use crate::level::{Level, LevelError, load_level};
-use crate::render::Renderer;
+use crate::render::{Backdrop, FrameContext, Layers, Renderer};
 use crate::scene::Scene;
 
 pub struct Game {
@@ -109,26 +109,27 @@ impl Game {
             interaction: &self.interaction,
             target_size: size,
             render_gpu_ms: renderer.gpu_ms(),
+            see_through_gpu_ms: renderer.see_through_gpu_ms(),
         };
         self.hook.update(encoder, &mut frame);
     }
 
-    /// Draws the scene, and the hook inside the main pass.
+    /// Draws the scene, and the hook's layers (see [`FluidHook::draw`] and
+    /// [`FluidHook::see_through`]).
     pub fn render(
-        &self,
+        &mut self,
         renderer: &mut Renderer,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         size: (u32, u32),
     ) {
-        let hook = &self.hook;
         renderer.render(
             encoder,
             target,
             size,
             &self.scene,
             &self.camera,
-            &mut |pass, ctx| hook.draw(pass, ctx),
+            &mut HookLayers(&mut *self.hook),
         );
     }
 
@@ -136,5 +137,28 @@ impl Game {
     /// previous ones.
     pub fn end_frame(&mut self) {
         self.scene.commit_motion();
+    }
+}
+
+/// The hook as the renderer's [`Layers`].
+struct HookLayers<'a>(&'a mut dyn FluidHook);
+
+impl Layers for HookLayers<'_> {
+    fn opaque(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
+        self.0.draw(pass, ctx);
+    }
+    fn see_through(&self) -> bool {
+        self.0.see_through()
+    }
+    fn prepare_see_through(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        ctx: &FrameContext,
+        backdrop: &Backdrop,
+    ) {
+        self.0.prepare_see_through(encoder, ctx, backdrop);
+    }
+    fn draw_see_through(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
+        self.0.draw_see_through(pass, ctx);
     }
 }

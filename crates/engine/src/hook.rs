@@ -6,7 +6,7 @@ use glam::Vec2;
 
 use crate::camera::{Camera, Ray};
 use crate::level::Level;
-use crate::render::{FrameContext, Renderer};
+use crate::render::{Backdrop, FrameContext, Renderer};
 use crate::scene::{EntityId, Scene};
 
 /// Movement: look and walk, no interaction. Interaction: camera frozen,
@@ -63,6 +63,8 @@ pub struct FrameInput<'a> {
     /// GPU milliseconds of a recent main pass, where the adapter has
     /// timestamp queries.
     pub render_gpu_ms: Option<f32>,
+    /// GPU milliseconds of a recent see-through pass, where one was drawn.
+    pub see_through_gpu_ms: Option<f32>,
 }
 
 /// Per-frame simulation and drawing beside the engine (the fluid).
@@ -95,6 +97,26 @@ pub trait FluidHook {
     /// Inside the main pass, after the entities (MSAA, depth-tested).
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
 
+    /// Whether this frame draws a see-through layer (the water's surface):
+    /// see [`crate::render::Layers`].
+    fn see_through(&self) -> bool {
+        false
+    }
+
+    /// After the main pass: the see-through layer's own passes, which may
+    /// read the opaque scene's colour and depth.
+    fn prepare_see_through(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        ctx: &FrameContext,
+        backdrop: &Backdrop,
+    ) {
+    }
+
+    /// The see-through pass: full screen, one sample, onto the target,
+    /// copying the backdrop where it has nothing to draw.
+    fn draw_see_through(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
+
     /// Extra egui panels (windowed runs only).
     fn ui(&mut self, ctx: &egui::Context) {}
 
@@ -107,6 +129,16 @@ pub trait FluidHook {
     /// outlining the fluid blocks).
     fn draws_fluid(&self) -> bool {
         false
+    }
+
+    /// The hook as `Any`, for tools and tests that know its type.
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        None
+    }
+
+    /// As [`FluidHook::as_any`], mutable.
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        None
     }
 
     /// A level the hook's panel asked for; taken once.

@@ -104,6 +104,58 @@ impl Offscreen {
     }
 }
 
+/// Copies `texture` (mip 0, one layer, `texel` bytes per texel) out and
+/// returns its bytes row by row, without padding; waits for the GPU.
+pub fn read_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    texel: u32,
+) -> anyhow::Result<Vec<u8>> {
+    let (w, h) = (texture.width(), texture.height());
+    let row = (w * texel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+        * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("offscreen::texture read-back"),
+        size: row as u64 * h as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row),
+                rows_per_image: Some(h),
+            },
+        },
+        texture.size(),
+    );
+    queue.submit([encoder.finish()]);
+    let slice = buffer.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .context("waiting for the GPU")?;
+    rx.recv().context("read-back channel closed")??;
+    let data = slice
+        .get_mapped_range()
+        .context("mapping the read-back buffer")?;
+    let mut out = Vec::with_capacity((w * h * texel) as usize);
+    for r in data.chunks_exact(row as usize) {
+        out.extend_from_slice(&r[..(w * texel) as usize]);
+    }
+    drop(data);
+    buffer.unmap();
+    Ok(out)
+}
+
 /// Renders `frames` frames of `game` at 1/60 s each into a `size` texture
 /// and returns the last one.
 pub fn render_game(

@@ -50,6 +50,21 @@ pub fn texture(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// A depth texture (the main pass's, `multisampled` where it is) read with
+/// `textureLoad` by fragment shaders.
+pub fn depth_texture(binding: u32, multisampled: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Depth,
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled,
+        },
+        count: None,
+    }
+}
+
 /// A bind group layout with `entries`.
 pub fn layout(
     device: &wgpu::Device,

@@ -14,6 +14,7 @@ mod dfsph;
 mod error;
 pub mod export;
 mod fluid;
+pub mod foam;
 pub mod gpu_types;
 pub mod kernel;
 pub mod output;
@@ -31,6 +32,7 @@ mod validate;
 pub use bodies::{BodyForces, BodyImpulse};
 pub use error::FluidError;
 pub use fluid::{DebugState, Fluid, StepReport};
+pub use foam::{DiffuseKind, DiffuseParticle, FoamSettings};
 pub use params::{
     Aabb, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS, Solver, substeps,
 };

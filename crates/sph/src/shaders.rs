@@ -39,9 +39,16 @@ pub const DFSPH_COMMON: &str = concat!(
     "\n",
     shader!("dfsph/common.wgsl")
 );
+/// The diffuse particles' prelude: sph's, then their parameters and buffers.
+pub const FOAM_COMMON: &str = concat!(
+    shader!("sph/common.wgsl"),
+    "\n",
+    shader!("sph/foam_common.wgsl")
+);
 /// Shared files and what each must be composed as to stand alone.
 pub const PRELUDES: &[(&str, &str)] = &[
     ("sph/common.wgsl", SPH_COMMON),
+    ("sph/foam_common.wgsl", FOAM_COMMON),
     ("sort/common.wgsl", SORT_COMMON),
     ("dfsph/common.wgsl", DFSPH_COMMON),
 ];
@@ -106,6 +113,8 @@ pub const DF_VISCOSITY: Kernel = kernel!("dfsph::viscosity", "dfsph/viscosity.wg
 pub const DF_INTEGRATE: Kernel = kernel!("dfsph::integrate", "dfsph/integrate.wgsl", DFSPH_COMMON);
 pub const BODY_FORCES: Kernel = kernel!("sph::body_forces", "sph/body_forces.wgsl", SPH_COMMON);
 pub const BODY_SUM: Kernel = kernel!("sph::body_sum", "sph/body_sum.wgsl", SPH_COMMON);
+pub const FOAM_SPAWN: Kernel = kernel!("sph::foam_spawn", "sph/foam_spawn.wgsl", FOAM_COMMON);
+pub const FOAM_ADVECT: Kernel = kernel!("sph::foam_advect", "sph/foam_advect.wgsl", FOAM_COMMON);
 pub const SORT_COUNT: Kernel = kernel!("sort::count", "sort/count.wgsl", SORT_COMMON);
 pub const SORT_SCAN: Kernel = kernel!("sort::scan", "sort/scan.wgsl", SORT_COMMON);
 pub const SORT_SCATTER: Kernel = kernel!("sort::scatter", "sort/scatter.wgsl", SORT_COMMON);
@@ -129,6 +138,8 @@ pub const ALL: &[Kernel] = &[
     DF_INTEGRATE,
     BODY_FORCES,
     BODY_SUM,
+    FOAM_SPAWN,
+    FOAM_ADVECT,
     SORT_COUNT,
     SORT_SCAN,
     SORT_SCATTER,

@@ -4,12 +4,12 @@
 /// How particles are coloured.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ColorMode {
-    /// Deep blue at rest to foam white when fast.
-    #[default]
+    /// Water whose light turns foam white where it is fast.
     Speed,
     /// Blue below rest density, white at it, red above (±3 % full scale).
     Density,
-    /// Plain water.
+    /// Plain water: clear where shallow, blue-green where deep.
+    #[default]
     Water,
     /// The solver's pressure: blue at 0, red at 10 kPa (1 m of water).
     Pressure,

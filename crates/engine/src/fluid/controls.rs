@@ -13,6 +13,8 @@ pub struct Controls {
     pub color_mode: ColorMode,
     /// A smooth screen-space water surface; else lit spheres.
     pub surface: bool,
+    /// Foam, spray and bubbles (diffuse particles), drawn with the surface.
+    pub foam: bool,
     pub paused: bool,
     /// Radius of the push/pull tube around the pointer ray (m).
     pub pointer_radius: f32,
@@ -24,8 +26,9 @@ pub struct Controls {
 impl Default for Controls {
     fn default() -> Self {
         Self {
-            color_mode: ColorMode::Speed,
+            color_mode: ColorMode::Water,
             surface: true,
+            foam: true,
             paused: false,
             pointer_radius: 0.15,
             pointer_strength: 40.0,
@@ -54,7 +57,12 @@ pub struct FrameTimes {
     pub stage_names: &'static [&'static str],
     /// What the pressure solves of a recent frame did (DFSPH).
     pub solver: Option<SolverStats>,
-    /// GPU time of the engine's main render pass (entities and water).
+    /// GPU time of the engine's main render pass (entities, or spheres).
     pub render_gpu_ms: Option<f32>,
+    /// GPU time of the water surface's prepasses, per
+    /// [`super::surface::PREPASSES`].
+    pub surface_gpu_ms: Option<[f32; super::surface::PREPASSES.len()]>,
+    /// GPU time of the see-through pass (the water's composite).
+    pub see_through_gpu_ms: Option<f32>,
     pub report: StepReport,
 }

@@ -14,7 +14,7 @@ use super::surface::{SurfaceRenderer, SurfaceStyle};
 use crate::bodies::{Bodies, advance_bodies};
 use crate::hook::{FluidHook, FrameInput, InteractionState, Mode};
 use crate::level::Level;
-use crate::render::{FrameContext, Renderer};
+use crate::render::{Backdrop, FrameContext, Renderer};
 use crate::scene::Scene;
 
 /// The longest frame the fluid takes as one: after a stall (a window drag,
@@ -74,6 +74,34 @@ impl SphHook {
             level_request: None,
             budget: 2,
         }
+    }
+
+    /// Turns the fluid's diffuse particles on or off as the controls say
+    /// (they are drawn with the surface only, so the spheres view skips them).
+    fn apply_foam(&mut self) {
+        let Some(fluid) = &mut self.fluid else { return };
+        let wanted = self.controls.foam && self.controls.surface;
+        if wanted != fluid.foam_buffers().is_some() {
+            let settings = wanted.then(onde_sph::FoamSettings::default);
+            if let Err(e) = fluid.set_foam(settings) {
+                self.error = Some(e.to_string());
+            }
+        }
+    }
+
+    /// Replaces the running fluid (tools and tests that build their own).
+    pub fn set_fluid(&mut self, fluid: Fluid) {
+        self.fluid = Some(fluid);
+    }
+
+    /// The water surface's renderer, once [`FluidHook::init`] ran.
+    pub fn surface(&self) -> Option<&SurfaceRenderer> {
+        self.surface.as_ref()
+    }
+
+    /// As [`SphHook::surface`], to change its settings.
+    pub fn surface_mut(&mut self) -> Option<&mut SurfaceRenderer> {
+        self.surface.as_mut()
     }
 
     pub fn fluid(&self) -> Option<&Fluid> {
@@ -235,11 +263,14 @@ impl FluidHook for SphHook {
             renderer.color_format(),
             renderer.sample_count(),
         ));
+        let software = device.adapter_info().device_type == wgpu::DeviceType::Cpu;
         self.surface = Some(SurfaceRenderer::new(
             device,
+            queue,
             renderer.camera_layout(),
             renderer.color_format(),
             renderer.sample_count(),
+            software,
         ));
     }
 
@@ -265,41 +296,70 @@ impl FluidHook for SphHook {
     fn update(&mut self, encoder: &mut wgpu::CommandEncoder, frame: &mut FrameInput) {
         self.times.frame_ms = frame.dt * 1e3;
         self.times.render_gpu_ms = frame.render_gpu_ms;
-        self.step(encoder, &mut *frame.scene, frame.dt, frame.interaction);
-        if !self.controls.surface {
-            return;
+        self.times.see_through_gpu_ms = frame.see_through_gpu_ms;
+        if let Some(surface) = &mut self.surface {
+            // the last frame, which carried its timestamps, is submitted
+            surface.fetch_timing();
+            self.times.surface_gpu_ms = surface.gpu_ms().and_then(|v| v.try_into().ok());
         }
-        let (Some(fluid), Some(surface)) = (&self.fluid, &mut self.surface) else {
+        self.apply_foam();
+        self.step(encoder, &mut *frame.scene, frame.dt, frame.interaction);
+    }
+
+    fn see_through(&self) -> bool {
+        self.controls.surface && self.fluid.is_some() && self.surface.is_some()
+    }
+
+    fn prepare_see_through(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        ctx: &FrameContext,
+        backdrop: &Backdrop,
+    ) {
+        let (Some(fluid), Some(surface), Some(device), Some(queue)) =
+            (&self.fluid, &mut self.surface, &self.device, &self.queue)
+        else {
             return;
         };
         let p = fluid.params();
         surface.prepare(
-            frame.device,
-            frame.queue,
+            device,
+            queue,
             encoder,
-            frame.camera,
-            frame.target_size,
+            ctx.camera,
+            ctx.size,
             SurfaceStyle {
                 radius: 0.8 * p.particle_spacing,
                 mode: self.controls.color_mode as u32,
                 rest_density: p.rest_density,
+                particle_volume: p.particle_spacing.powi(3),
             },
             (
                 fluid.positions_buffer(),
                 fluid.velocities_buffer(),
                 fluid.len() as u32,
             ),
+            backdrop,
         );
     }
 
-    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
-        if self.fluid.is_none() {
-            return;
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
+
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
+    }
+
+    fn draw_see_through(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
+        if let Some(surface) = &self.surface {
+            let foam = self.fluid.as_ref().and_then(|f| f.foam_buffers());
+            surface.draw(pass, ctx.camera_bind_group, foam);
         }
-        if self.controls.surface
-            && let Some(surface) = &self.surface
-        {
-            surface.draw(pass, ctx.camera_bind_group);
+    }
+
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
+        if self.fluid.is_none() || self.see_through() {
             return;
         }
         let (Some(fluid), Some(renderer), Some(queue)) = (&self.fluid, &self.spheres, &self.queue)

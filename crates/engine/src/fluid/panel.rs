@@ -90,9 +90,12 @@ fn contents(
         1e3 / t.frame_ms.max(1e-3),
         t.frame_ms
     ));
+    let surface_ms: f32 =
+        t.surface_gpu_ms.iter().flatten().sum::<f32>() + t.see_through_gpu_ms.unwrap_or(0.0);
     match (gpu_sim, t.render_gpu_ms) {
         (Some(sim), Some(render)) => ui.label(format!(
-            "GPU: simulation {sim:.1} ms, render {render:.1} ms (main pass); CPU recording {:.1} ms",
+            "GPU: simulation {sim:.1} ms, render {:.1} ms (scene {render:.1}, water {surface_ms:.1}); CPU recording {:.1} ms",
+            render + surface_ms,
             t.record_ms
         )),
         (Some(sim), None) => ui.label(format!(
@@ -135,8 +138,22 @@ fn contents(
                         ui.label(format!("{ms:.3} ms"));
                         ui.end_row();
                     }
-                    if let Some(ms) = t.render_gpu_ms {
-                        ui.label("render (per frame)");
+                    let mut render: Vec<(&str, f32)> = Vec::new();
+                    render.extend(t.render_gpu_ms.map(|ms| ("render::main pass", ms)));
+                    if let Some(s) = &t.surface_gpu_ms {
+                        render.extend(
+                            super::surface::PREPASSES
+                                .iter()
+                                .copied()
+                                .zip(s.iter().copied()),
+                        );
+                    }
+                    render.extend(
+                        t.see_through_gpu_ms
+                            .map(|ms| ("render::fluid_composite", ms)),
+                    );
+                    for (name, ms) in render {
+                        ui.label(format!("{name} (per frame)"));
                         ui.label(format!("{ms:.3} ms"));
                         ui.end_row();
                     }
@@ -160,6 +177,10 @@ fn contents(
         }
     });
     ui.checkbox(&mut controls.surface, "smooth water surface (else spheres)");
+    ui.add_enabled(
+        controls.surface,
+        egui::Checkbox::new(&mut controls.foam, "foam, spray and bubbles"),
+    );
     ui.horizontal(|ui| {
         ui.label("colour");
         for mode in ColorMode::ALL {

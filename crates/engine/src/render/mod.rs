@@ -1,10 +1,16 @@
 //! The renderer: draws a [`Scene`] seen by a [`Camera`] into any
 //! `&wgpu::TextureView` (a window's surface or an offscreen texture).
 //!
-//! One frame, one MSAA depth-tested pass: sky → entities (one draw call
-//! each) → outline of the highlighted entity → container wireframe →
-//! `extra` (the fluid) → resolve into the target. The pipelines are in
-//! [`pipelines`], their shaders in [`shaders`], the uniforms in [`uniforms`].
+//! One frame: the main pass, MSAA and depth-tested: sky → entities (one
+//! draw call each) → outline of the highlighted entity → container
+//! wireframe → [`Layers::opaque`] → resolve. With a see-through layer (the
+//! water) the main pass resolves into a backdrop texture instead of the
+//! target; the layer prepares its own passes reading the backdrop's colour
+//! and depth; then a second pass, with the main pass's depth read-only,
+//! copies the backdrop onto the target (`render::backdrop`) and draws the
+//! layer over it. The
+//! pipelines are in [`pipelines`], their shaders in [`shaders`], the
+//! uniforms in [`uniforms`].
 
 pub mod builders;
 pub mod geometry;
@@ -29,7 +35,45 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Samples per pixel when the colour format allows it.
 pub const PREFERRED_SAMPLES: u32 = 4;
 
-/// What `extra` gets inside the main pass.
+/// What a frame draws beside the scene: opaque things inside the main pass,
+/// and optionally a see-through layer that reads the opaque scene behind it.
+#[allow(unused_variables)]
+pub trait Layers {
+    /// Inside the main pass, after the entities (MSAA, depth-tested).
+    fn opaque(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
+    /// Whether this frame has a see-through layer.
+    fn see_through(&self) -> bool {
+        false
+    }
+    /// After the main pass: passes of the layer's own that read the backdrop.
+    fn prepare_see_through(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        ctx: &FrameContext,
+        backdrop: &Backdrop,
+    ) {
+    }
+    /// The second pass, onto the target, after the backdrop is copied
+    /// there: at [`Renderer::sample_count`], with the main pass's depth
+    /// attached read-only (test against it with `depth_write_enabled` off).
+    fn draw_see_through(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
+}
+
+/// No layers: the scene alone.
+impl Layers for () {}
+
+/// The opaque scene, resolved, as a see-through layer reads it.
+pub struct Backdrop<'a> {
+    /// Colour, one sample per pixel, of [`Renderer::color_format`].
+    pub color: &'a wgpu::TextureView,
+    /// Depth ([`DEPTH_FORMAT`]) at [`Renderer::sample_count`] samples; not
+    /// bindable on OpenGL.
+    pub depth: &'a wgpu::TextureView,
+    /// Changes whenever the two views are new (a resize).
+    pub generation: u64,
+}
+
+/// What the layers get inside the main pass.
 pub struct FrameContext<'a> {
     /// Group 0: [`CameraUniform`], layout [`Renderer::camera_layout`].
     pub camera_bind_group: &'a wgpu::BindGroup,
@@ -46,8 +90,13 @@ pub struct FrameContext<'a> {
 
 struct Targets {
     size: (u32, u32),
+    /// Sampled too, by see-through layers.
     depth: wgpu::TextureView,
     msaa: Option<wgpu::TextureView>,
+    /// The main pass's resolved colour when a see-through layer is drawn.
+    backdrop: wgpu::TextureView,
+    backdrop_group: wgpu::BindGroup,
+    generation: u64,
 }
 
 pub struct Renderer {
@@ -79,6 +128,9 @@ pub struct Renderer {
     pub fluid_block_color: Vec4,
     /// GPU time of the main pass, where the adapter has timestamps.
     timer: Option<onde_sph::timing::PassTimer>,
+    /// GPU time of the see-through pass.
+    see_through_timer: Option<onde_sph::timing::PassTimer>,
+    generation: u64,
 }
 
 fn sample_count_for(format: wgpu::TextureFormat, device: &wgpu::Device) -> u32 {
@@ -163,20 +215,36 @@ impl Renderer {
             show_fluid_blocks: true,
             fluid_block_color: Vec4::new(0.1, 0.45, 1.0, 1.0),
             timer: onde_sph::timing::PassTimer::new(device, queue, 1, "render::timestamps"),
+            see_through_timer: onde_sph::timing::PassTimer::new(
+                device,
+                queue,
+                1,
+                "render::see-through timestamps",
+            ),
+            generation: 0,
         }
     }
 
     /// Call after submitting a frame: starts reading its main-pass time.
     pub fn fetch_timing(&mut self) {
-        if let Some(t) = &mut self.timer {
+        for t in [&mut self.timer, &mut self.see_through_timer]
+            .into_iter()
+            .flatten()
+        {
             t.fetch();
         }
     }
 
-    /// GPU milliseconds of a recent main pass (sky, entities and whatever
-    /// `extra` drew), where the adapter has timestamp queries.
+    /// GPU milliseconds of a recent main pass (sky, entities and the opaque
+    /// layers), where the adapter has timestamp queries.
     pub fn gpu_ms(&self) -> Option<f32> {
         self.timer.as_ref()?.latest()?.first().copied()
+    }
+
+    /// GPU milliseconds of a recent see-through pass (the water's composite),
+    /// where one was drawn and the adapter has timestamp queries.
+    pub fn see_through_gpu_ms(&self) -> Option<f32> {
+        self.see_through_timer.as_ref()?.latest()?.first().copied()
     }
 
     /// One [`ObjectUniform`] slot per entity, bound at a dynamic offset.
@@ -231,12 +299,30 @@ impl Renderer {
             return;
         }
         let (d, samples) = (&self.device, self.sample_count);
-        let depth = render_target(d, "render::depth", size, DEPTH_FORMAT, samples, false);
-        let msaa = (samples > 1).then(|| {
-            let format = self.color_format;
-            render_target(d, "render::msaa colour", size, format, samples, false)
+        // see-through layers read it, except on OpenGL, which cannot load
+        // from a depth texture and draws a multisampled one that may be
+        // sampled wrongly (all white on llvmpipe)
+        let sampled = d.adapter_info().backend != wgpu::Backend::Gl;
+        let depth = render_target(d, "render::depth", size, DEPTH_FORMAT, samples, sampled);
+        let format = self.color_format;
+        let msaa = (samples > 1)
+            .then(|| render_target(d, "render::msaa colour", size, format, samples, false));
+        let backdrop = render_target(d, "render::backdrop", size, format, 1, true);
+        let backdrop_group = bindings::group(
+            d,
+            "render::backdrop",
+            &self.pipelines.backdrop_layout,
+            [wgpu::BindingResource::TextureView(&backdrop)],
+        );
+        self.generation += 1;
+        self.targets = Some(Targets {
+            size,
+            depth,
+            msaa,
+            backdrop,
+            backdrop_group,
+            generation: self.generation,
         });
-        self.targets = Some(Targets { size, depth, msaa });
     }
 
     /// The camera uniform for a frame of `size` pixels.
@@ -300,8 +386,7 @@ impl Renderer {
     }
 
     /// Draws `scene` from `camera` into `target` (of [`Renderer::color_format`]
-    /// and `size` pixels). `extra` runs inside the main pass after the
-    /// entities, depth-tested against them, at [`Renderer::sample_count`].
+    /// and `size` pixels), with `layers` (see [`Layers`]).
     pub fn render(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
@@ -309,7 +394,7 @@ impl Renderer {
         size: (u32, u32),
         scene: &Scene,
         camera: &Camera,
-        extra: &mut dyn FnMut(&mut wgpu::RenderPass<'_>, &FrameContext),
+        layers: &mut dyn Layers,
     ) {
         if size.0 == 0 || size.1 == 0 {
             return;
@@ -321,9 +406,15 @@ impl Renderer {
         let line_count = self.upload_lines(scene);
 
         let targets = self.targets.as_ref().expect("targets made above");
+        let see_through = layers.see_through();
+        let opaque_out = if see_through {
+            &targets.backdrop
+        } else {
+            target
+        };
         let (view, resolve_target) = match &targets.msaa {
-            Some(msaa) => (msaa, Some(target)),
-            None => (target, None),
+            Some(msaa) => (msaa, Some(opaque_out)),
+            None => (opaque_out, None),
         };
         let timed = self.timer.as_ref().is_some_and(|t| t.can_time());
         let gpu_ms = self.gpu_ms();
@@ -403,9 +494,57 @@ impl Renderer {
             sample_count: self.sample_count,
             render_gpu_ms: gpu_ms,
         };
-        extra(&mut pass, &ctx);
+        layers.opaque(&mut pass, &ctx);
         drop(pass);
         if timed && let Some(t) = &mut self.timer {
+            t.finish(encoder);
+        }
+        if !see_through {
+            return;
+        }
+        let backdrop = Backdrop {
+            color: &targets.backdrop,
+            depth: &targets.depth,
+            generation: targets.generation,
+        };
+        layers.prepare_see_through(encoder, &ctx, &backdrop);
+        let timer = self.see_through_timer.as_mut().filter(|t| t.can_time());
+        let (view, resolve_target) = match &targets.msaa {
+            Some(msaa) => (msaa, Some(target)),
+            None => (target, None),
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("render::see-through pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: if resolve_target.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
+                },
+            })],
+            // read-only: the layer is depth-tested against the opaque scene
+            // and may read the same depth as a texture
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: None,
+                stencil_ops: None,
+            }),
+            timestamp_writes: timer.as_ref().map(|t| t.render_writes(0)),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipelines.backdrop);
+        pass.set_bind_group(0, &targets.backdrop_group, &[]);
+        pass.draw(0..3, 0..1);
+        layers.draw_see_through(&mut pass, &ctx);
+        drop(pass);
+        if let Some(t) = timer {
             t.finish(encoder);
         }
     }

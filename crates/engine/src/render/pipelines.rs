@@ -11,6 +11,9 @@ pub(super) struct ScenePipelines {
     pub mesh: wgpu::RenderPipeline,
     pub outline: wgpu::RenderPipeline,
     pub lines: wgpu::RenderPipeline,
+    /// The see-through pass's copy of the backdrop (group 0: the texture).
+    pub backdrop: wgpu::RenderPipeline,
+    pub backdrop_layout: wgpu::BindGroupLayout,
 }
 
 impl ScenePipelines {
@@ -31,6 +34,12 @@ impl ScenePipelines {
         let outline_module = shaders::OUTLINE.module(device);
         let sky_module = shaders::SKY.module(device);
         let lines_module = shaders::LINES.module(device);
+        let backdrop_module = shaders::BACKDROP.module(device);
+        let backdrop_layout = onde_sph::bindings::layout(
+            device,
+            "render::backdrop",
+            &[onde_sph::bindings::texture(0)],
+        );
         let line_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
         let spec = |label, module, groups, buffers, primitive, depth| PipelineSpec {
             label,
@@ -45,7 +54,24 @@ impl ScenePipelines {
             samples,
         };
         use wgpu::CompareFunction::{Always, Less, LessEqual};
+        let backdrop = render_pipeline(
+            device,
+            PipelineSpec {
+                label: shaders::BACKDROP.label,
+                module: &backdrop_module,
+                vertex: "vs_fullscreen",
+                fragment: "fs_main",
+                groups: &[&backdrop_layout],
+                buffers: &[],
+                primitive: wgpu::PrimitiveState::default(),
+                target: target.clone(),
+                depth: Some(depth_state(false, Always)),
+                samples,
+            },
+        );
         Self {
+            backdrop,
+            backdrop_layout,
             sky: render_pipeline(
                 device,
                 spec(

@@ -15,7 +15,8 @@ pub const OBJECT_COMMON: &str = concat!(
     "\n",
     shader!("render/object.wgsl")
 );
-/// [`COMMON`], then the fluid surface's view and its distance encoding.
+/// [`COMMON`], then the fluid surface's view, its distance encoding and the
+/// scene depth's type (see [`crate::fluid::surface::composed_for`]).
 pub const FLUID_COMMON: &str = concat!(
     shader!("render/common.wgsl"),
     "\n",
@@ -29,6 +30,7 @@ pub const PRELUDES: &[(&str, &str)] = &[
 ];
 
 pub const SKY: Shader = render_shader!("render::sky", "render/sky.wgsl", COMMON);
+pub const BACKDROP: Shader = render_shader!("render::backdrop", "render/backdrop.wgsl", COMMON);
 pub const MESH: Shader = render_shader!("render::mesh", "render/mesh.wgsl", OBJECT_COMMON);
 pub const OUTLINE: Shader = render_shader!("render::outline", "render/outline.wgsl", OBJECT_COMMON);
 pub const LINES: Shader = render_shader!("render::lines", "render/lines.wgsl", COMMON);
@@ -38,22 +40,35 @@ pub const FLUID_SPLAT: Shader = render_shader!(
     "render/fluid_splat.wgsl",
     FLUID_COMMON
 );
-pub const FLUID_BLUR: Shader =
-    render_shader!("render::fluid_blur", "render/fluid_blur.wgsl", FLUID_COMMON);
+pub const FLUID_FILTER: Shader = render_shader!(
+    "render::fluid_filter",
+    "render/fluid_filter.wgsl",
+    FLUID_COMMON
+);
+pub const FLUID_NORMALS: Shader = render_shader!(
+    "render::fluid_normals",
+    "render/fluid_normals.wgsl",
+    FLUID_COMMON
+);
 pub const FLUID_COMPOSITE: Shader = render_shader!(
     "render::fluid_composite",
     "render/fluid_composite.wgsl",
     FLUID_COMMON
 );
+pub const FLUID_FOAM: Shader =
+    render_shader!("render::fluid_foam", "render/fluid_foam.wgsl", FLUID_COMMON);
 
 /// Every render shader.
 pub const ALL: &[Shader] = &[
     SKY,
+    BACKDROP,
     MESH,
     OUTLINE,
     LINES,
     PARTICLES,
     FLUID_SPLAT,
-    FLUID_BLUR,
+    FLUID_FILTER,
+    FLUID_NORMALS,
     FLUID_COMPOSITE,
+    FLUID_FOAM,
 ];

@@ -275,6 +275,7 @@ impl CpuFluid {
 }
 
 mod bodies;
+pub mod foam;
 mod grid;
 mod passes;
 mod walls;

@@ -7,7 +7,7 @@ use super::Fluid;
 use crate::gpu_types::GpuSolverHead;
 use crate::readback::read_buffer;
 use crate::solver_stats::HEAD_BYTES;
-use crate::{BodyForces, FluidError, ParticleState};
+use crate::{BodyForces, DiffuseParticle, FluidError, ParticleState};
 
 /// Internal buffers of the last sub-step, read back for tests.
 #[derive(Clone, Debug, Default)]
@@ -75,6 +75,23 @@ impl Fluid {
         let pairs: Vec<[f32; 4]> = self.read(&self.bodies.impulses)?;
         let n = crate::validate::num_bodies(&self.colliders);
         Ok(BodyForces::from_gpu(&pairs[..2 * n], 0.0, self.time))
+    }
+
+    /// Blocking read-back of the diffuse particles' ring, slot by slot, and
+    /// how many were ever born; `None` with foam off.
+    pub fn read_foam(&self) -> Result<Option<(Vec<DiffuseParticle>, u32)>, FluidError> {
+        let Some(f) = &self.foam else {
+            return Ok(None);
+        };
+        let pos: Vec<[f32; 4]> = self.read(&f.positions)?;
+        let vel: Vec<[f32; 4]> = self.read(&f.velocities)?;
+        let head: Vec<u32> = self.read(&f.head)?;
+        let slots = pos
+            .iter()
+            .zip(&vel)
+            .map(|(p, v)| DiffuseParticle::from_gpu(*p, *v))
+            .collect();
+        Ok(Some((slots, head[0])))
     }
 
     fn read<T: bytemuck::Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, FluidError> {

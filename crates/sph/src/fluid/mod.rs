@@ -11,6 +11,7 @@ use glam::Vec3;
 use crate::bindings;
 use crate::bodies::{BodyCoupling, BodyForces, Inputs};
 use crate::dfsph::{Dfsph, recorded_iterations};
+use crate::foam::{self, Foam, FoamParams, FoamSettings};
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::params::substeps;
 use crate::shaders::{self, compute_pipeline};
@@ -66,6 +67,10 @@ pub struct Fluid {
     timer: Option<PassTimer>,
     dfsph: Option<Dfsph>,
     bodies: BodyCoupling,
+    /// Diffuse particles (foam, spray, bubbles), when turned on.
+    foam: Option<Foam>,
+    /// Dynamic offset of the last sub-step's parameters.
+    last_offset: u32,
 }
 
 impl Fluid {
@@ -142,6 +147,8 @@ impl Fluid {
             ),
             dfsph,
             bodies,
+            foam: None,
+            last_offset: 0,
         })
     }
 
@@ -355,6 +362,8 @@ impl Fluid {
         }
         let simulated = count as f32 * sub_dt;
         self.time += simulated as f64;
+        self.last_offset = ((first + count - 1) as u64 * SLOT) as u32;
+        self.encode_foam(encoder, simulated);
         if bodies > 0 {
             self.bodies.copy(encoder, bodies, simulated, self.time);
         }
@@ -363,6 +372,59 @@ impl Fluid {
             substep_dt: sub_dt,
             simulated,
         }
+    }
+
+    /// Turns the diffuse particles (foam, spray, bubbles) on with
+    /// `settings`, or off with `None`. New settings start an empty ring.
+    pub fn set_foam(&mut self, settings: Option<FoamSettings>) -> Result<(), FluidError> {
+        let Some(settings) = settings else {
+            self.foam = None;
+            return Ok(());
+        };
+        settings.validate()?;
+        if self.foam.as_ref().is_some_and(|f| f.settings == settings) {
+            return Ok(());
+        }
+        let b = &self.buffers;
+        self.foam = Some(Foam::new(
+            &self.device,
+            settings,
+            foam::Inputs {
+                params: &b.params,
+                sorted_pos: &b.sorted_pos,
+                sorted_vel: &b.sorted_vel,
+                cell_start: &b.cell_start,
+            },
+        ));
+        Ok(())
+    }
+
+    /// One frame of the diffuse particles, `dt` seconds, against the fluid
+    /// as its last sub-step left it ([`Fluid::step`] runs it; tests run it
+    /// alone). Returns the parameters used, if foam is on.
+    pub fn encode_foam(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        dt: f32,
+    ) -> Option<FoamParams> {
+        let foam = self.foam.as_mut()?;
+        let fp = foam.next_params(self.params.gravity, dt);
+        foam.encode(
+            &self.queue,
+            encoder,
+            self.last_offset,
+            &fp,
+            self.n,
+            Self::groups,
+        );
+        Some(fp)
+    }
+
+    /// The diffuse particles' buffers for drawing (positions with life
+    /// left in w, velocities with the kind in w) and their slot count.
+    pub fn foam_buffers(&self) -> Option<(&wgpu::Buffer, &wgpu::Buffer, u32)> {
+        let f = self.foam.as_ref()?;
+        Some((&f.positions, &f.velocities, f.settings.capacity))
     }
 
     /// Call after submitting a frame: starts reading its stage timings and
