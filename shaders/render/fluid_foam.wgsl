@@ -31,10 +31,10 @@ fn vs_main(
         return out;
     }
     let kind = u32(velocity.w);
-    let size = fv.radius * select(0.3, 0.45, kind == 1u);
+    let size = fv.radius * select(0.2, 0.3, kind == 1u);
     let center = (fv.view * vec4<f32>(position.xyz, 1.0)).xyz;
     out.clip = fv.proj * vec4<f32>(center + vec3<f32>(out.uv * size, 0.0), 1.0);
-    let strength = select(select(0.8, 0.95, kind == 1u), 0.35, kind == 2u);
+    let strength = select(select(0.45, 0.7, kind == 1u), 0.25, kind == 2u);
     out.alpha = strength * clamp(position.w / 0.5, 0.0, 1.0);
     return out;
 }

@@ -43,12 +43,12 @@ impl Default for FoamSettings {
         Self {
             capacity: 32_768,
             lifetime: 2.5,
-            rate: 120.0,
+            rate: 40.0,
             // a front closing in at 1-2 m/s sums to a few m/s over ~30
             // neighbours; a fluid at rest to nothing
-            trapped_air: [2.0, 12.0],
-            // 1 to 3.2 m/s
-            kinetic: [0.5, 5.0],
+            trapped_air: [4.0, 15.0],
+            // 2 to 4 m/s: a dam break's surge, not a paddle's wave
+            kinetic: [2.0, 8.0],
             buoyancy: 2.0,
             drag: 0.5,
             spray_below: 6,
