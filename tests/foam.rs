@@ -20,15 +20,17 @@ fn frame(fluid: &mut Fluid, dt: f32) {
     g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
 }
 
-/// A 0.3 m column of water released against the far wall of a 1 m tank.
+/// A column of water 0.3 m wide and 0.7 m tall released against the far
+/// wall of a 1.2 m tank: its front reaches √(2 g 0.7) ≈ 3.7 m/s, inside
+/// the range where diffuse particles are born (1.4–3.5 m/s).
 fn dam_break() -> (FluidParams, Fluid) {
     let s = 0.025;
     let params = FluidParams {
         particle_spacing: s,
-        container: Aabb::new(Vec3::ZERO, Vec3::new(1.0, 0.6, 0.2)),
+        container: Aabb::new(Vec3::ZERO, Vec3::new(1.2, 0.9, 0.2)),
         ..FluidParams::default()
     };
-    let particles = fill_box(Aabb::new(Vec3::ZERO, Vec3::new(0.3, 0.4, 0.2)), s);
+    let particles = fill_box(Aabb::new(Vec3::ZERO, Vec3::new(0.3, 0.7, 0.2)), s);
     let g = gpu();
     let fluid = Fluid::new(&g.device, &g.queue, params, &particles).unwrap();
     (params, fluid)
@@ -53,7 +55,7 @@ fn foam_passes_match_the_cpu_twin() {
     let (params, mut fluid) = dam_break();
     fluid.set_foam(Some(FoamSettings::default())).unwrap();
     // until the front has hit the far wall and diffuse particles live
-    while fluid.time() < 0.45 {
+    while fluid.time() < 0.5 {
         frame(&mut fluid, 1.0 / 60.0);
     }
     let (before, head) = fluid.read_foam().unwrap().unwrap();
@@ -143,14 +145,14 @@ fn a_dam_break_foams_where_it_hits_and_a_resting_pool_does_not() {
     let mut right = 0;
     let mut left = 0;
     let mut most = 0;
-    while fluid.time() < 0.8 {
+    while fluid.time() < 0.9 {
         frame(&mut fluid, 1.0 / 60.0);
         let (slots, _) = fluid.read_foam().unwrap().unwrap();
         let alive = live(&slots);
         most = most.max(alive.len());
         for d in &alive {
             assert!(d.position.is_finite() && d.velocity.is_finite());
-            if d.position.x > 0.5 {
+            if d.position.x > 0.6 {
                 right += 1;
             } else {
                 left += 1;

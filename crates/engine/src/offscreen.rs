@@ -80,28 +80,40 @@ impl Offscreen {
     /// Waits for the copy recorded by [`Offscreen::copy_out`] (submitted)
     /// and returns the pixels, sRGB-encoded RGBA.
     pub fn read(&self, device: &wgpu::Device) -> anyhow::Result<image::RgbaImage> {
-        let slice = self.readback.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .context("waiting for the GPU")?;
-        rx.recv().context("read-back channel closed")??;
         let (w, h) = self.size;
-        let mut pixels = Vec::with_capacity((w * h * 4) as usize);
-        {
-            let data = slice
-                .get_mapped_range()
-                .context("mapping the read-back buffer")?;
-            for row in data.chunks_exact(self.padded_row as usize) {
-                pixels.extend_from_slice(&row[..(w * 4) as usize]);
-            }
-        }
-        self.readback.unmap();
+        let pixels = read_rows(device, &self.readback, self.padded_row, w * 4)?;
         image::RgbaImage::from_raw(w, h, pixels).context("image size mismatch")
     }
+}
+
+/// Maps `buffer` (a copy submitted, rows `padded_row` bytes apart), waits,
+/// and returns the first `row_bytes` of each row.
+fn read_rows(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+    padded_row: u32,
+    row_bytes: u32,
+) -> anyhow::Result<Vec<u8>> {
+    let slice = buffer.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .context("waiting for the GPU")?;
+    rx.recv().context("read-back channel closed")??;
+    let mut out = Vec::new();
+    {
+        let data = slice
+            .get_mapped_range()
+            .context("mapping the read-back buffer")?;
+        for row in data.chunks_exact(padded_row as usize) {
+            out.extend_from_slice(&row[..row_bytes as usize]);
+        }
+    }
+    buffer.unmap();
+    Ok(out)
 }
 
 /// Copies `texture` (mip 0, one layer, `texel` bytes per texel) out and
@@ -135,25 +147,7 @@ pub fn read_texture(
         texture.size(),
     );
     queue.submit([encoder.finish()]);
-    let slice = buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .context("waiting for the GPU")?;
-    rx.recv().context("read-back channel closed")??;
-    let data = slice
-        .get_mapped_range()
-        .context("mapping the read-back buffer")?;
-    let mut out = Vec::with_capacity((w * h * texel) as usize);
-    for r in data.chunks_exact(row as usize) {
-        out.extend_from_slice(&r[..(w * texel) as usize]);
-    }
-    drop(data);
-    buffer.unmap();
-    Ok(out)
+    read_rows(device, &buffer, row, w * texel)
 }
 
 /// Renders `frames` frames of `game` at 1/60 s each into a `size` texture

@@ -46,9 +46,9 @@ impl Default for FoamSettings {
             rate: 40.0,
             // a front closing in at 1-2 m/s sums to a few m/s over ~30
             // neighbours; a fluid at rest to nothing
-            trapped_air: [4.0, 15.0],
-            // 2 to 4 m/s: a dam break's surge, not a paddle's wave
-            kinetic: [2.0, 8.0],
+            trapped_air: [3.0, 12.0],
+            // 1.4 to 3.5 m/s: a dam break's surge, not a paddle's wave
+            kinetic: [1.0, 6.0],
             buoyancy: 2.0,
             drag: 0.5,
             spray_below: 6,
