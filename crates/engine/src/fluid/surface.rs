@@ -12,7 +12,8 @@
 //!    particles as soft sprites.
 //!
 //! Steps 1–3 run at [`SurfaceRenderer::scale`] of the frame's resolution:
-//! 1 on a GPU, [`SOFTWARE_SCALE`] on a software adapter.
+//! 1 on a GPU, [`SOFTWARE_SCALE`] on a software adapter; the environment's
+//! `ONDE_SURFACE_SCALE` (0.25–1) overrides.
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
@@ -366,7 +367,13 @@ impl SurfaceRenderer {
                 .create_view(&Default::default())
             }),
             timer: PassTimer::new(device, queue, PREPASSES.len(), "render::fluid timestamps"),
-            scale: if software { SOFTWARE_SCALE } else { 1.0 },
+            // ONDE_SURFACE_SCALE overrides, as ONDE_RENDER_SCALE does the scene's
+            scale: std::env::var("ONDE_SURFACE_SCALE")
+                .ok()
+                .and_then(|v| v.parse::<f32>().ok())
+                .filter(|v| v.is_finite())
+                .map(|v| v.clamp(0.25, 1.0))
+                .unwrap_or(if software { SOFTWARE_SCALE } else { 1.0 }),
             absorption: Vec3::from(ABSORPTION),
             debug: SurfaceDebug::None,
         }

@@ -7,8 +7,9 @@
 //! water) the main pass resolves into a backdrop texture instead of the
 //! target; the layer prepares its own passes reading the backdrop's colour
 //! and depth; then a second pass, with the main pass's depth read-only,
-//! copies the backdrop onto the target (`render::backdrop`) and draws the
-//! layer over it. The
+//! draws the layer over the main pass's samples (kept for it; without MSAA
+//! the backdrop is copied onto the target first, `render::backdrop`) and
+//! resolves into the target. The
 //! pipelines are in [`pipelines`], their shaders in [`shaders`], the
 //! uniforms in [`uniforms`].
 
@@ -426,7 +427,8 @@ impl Renderer {
                 resolve_target,
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: if resolve_target.is_some() {
+                    // kept for the see-through pass, which draws over it
+                    store: if resolve_target.is_some() && !see_through {
                         wgpu::StoreOp::Discard
                     } else {
                         wgpu::StoreOp::Store
@@ -520,7 +522,13 @@ impl Renderer {
                 depth_slice: None,
                 resolve_target,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    // multisampled: the main pass's samples, kept; else the
+                    // backdrop is copied in below
+                    load: if resolve_target.is_some() {
+                        wgpu::LoadOp::Load
+                    } else {
+                        wgpu::LoadOp::Clear(wgpu::Color::BLACK)
+                    },
                     store: if resolve_target.is_some() {
                         wgpu::StoreOp::Discard
                     } else {
@@ -539,9 +547,11 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipelines.backdrop);
-        pass.set_bind_group(0, &targets.backdrop_group, &[]);
-        pass.draw(0..3, 0..1);
+        if resolve_target.is_none() {
+            pass.set_pipeline(&self.pipelines.backdrop);
+            pass.set_bind_group(0, &targets.backdrop_group, &[]);
+            pass.draw(0..3, 0..1);
+        }
         layers.draw_see_through(&mut pass, &ctx);
         drop(pass);
         if let Some(t) = timer {
