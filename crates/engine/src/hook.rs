@@ -113,8 +113,8 @@ pub trait FluidHook {
     ) {
     }
 
-    /// The see-through pass: full screen, one sample, onto the target,
-    /// copying the backdrop where it has nothing to draw.
+    /// The see-through pass, over the opaque scene, with its depth attached
+    /// read-only (see [`crate::render::Layers::draw_see_through`]).
     fn draw_see_through(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
 
     /// Extra egui panels (windowed runs only).

@@ -229,7 +229,7 @@ impl SurfaceRenderer {
                 bindings::depth_texture(4, ms),
             ],
         );
-        let loads = device.adapter_info().backend != wgpu::Backend::Gl;
+        let loads = crate::render::depth_loads(device);
         let splat = module(device, &shaders::FLUID_SPLAT, scene_samples, loads);
         let filter = module(device, &shaders::FLUID_FILTER, scene_samples, loads);
         let normals = module(device, &shaders::FLUID_NORMALS, scene_samples, loads);

@@ -54,14 +54,20 @@ pub trait Layers {
         backdrop: &Backdrop,
     ) {
     }
-    /// The second pass, onto the target, after the backdrop is copied
-    /// there: at [`Renderer::sample_count`], with the main pass's depth
-    /// attached read-only (test against it with `depth_write_enabled` off).
+    /// The second pass, over the opaque scene (the main pass's samples, or
+    /// the backdrop copied onto the target): at [`Renderer::sample_count`],
+    /// with the main pass's depth attached read-only (test against it with
+    /// `depth_write_enabled` off).
     fn draw_see_through(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
 }
 
-/// No layers: the scene alone.
-impl Layers for () {}
+/// Whether shaders may load from the main pass's depth. Not on OpenGL: its
+/// shading language cannot load from a depth texture, and llvmpipe draws a
+/// multisampled depth made sampleable all white; there the depth is not
+/// made sampleable and see-through layers rely on the depth test alone.
+pub fn depth_loads(device: &wgpu::Device) -> bool {
+    device.adapter_info().backend != wgpu::Backend::Gl
+}
 
 /// The opaque scene, resolved, as a see-through layer reads it.
 pub struct Backdrop<'a> {
@@ -300,10 +306,7 @@ impl Renderer {
             return;
         }
         let (d, samples) = (&self.device, self.sample_count);
-        // see-through layers read it, except on OpenGL, which cannot load
-        // from a depth texture and draws a multisampled one that may be
-        // sampled wrongly (all white on llvmpipe)
-        let sampled = d.adapter_info().backend != wgpu::Backend::Gl;
+        let sampled = depth_loads(d);
         let depth = render_target(d, "render::depth", size, DEPTH_FORMAT, samples, sampled);
         let format = self.color_format;
         let msaa = (samples > 1)
