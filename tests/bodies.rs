@@ -197,7 +197,7 @@ struct Floating {
 /// of 2 000 sinks to the floor and stays there; no body leaves the tank and no
 /// particle is left inside one. The planks are let go 1.5 cm above their
 /// floating depth. How fast they still bob is
-/// `floating_bodies_stop_bobbing_within_5_s`.
+/// `known_limit_floating_bodies_stop_bobbing_within_5_s`.
 ///
 /// The tank is small (the planks cover a third of it), so their waves come
 /// back rather than radiate away: η = 2 Pa s (the shipped levels use 0.4–0.5)
@@ -207,8 +207,9 @@ struct Floating {
 /// The 250 kg/m³ plank is held to ±12 %, not the issue's ±5 %: it is the
 /// lightest, bobs the most (1.3–3.5 cm/s in the sixth second), and its
 /// mean over that second read 0.250, 0.248 and 0.225 in three runs. The 5 %
-/// target for it is part of `floating_bodies_stop_bobbing_within_5_s`.
+/// target for it is part of `known_limit_floating_bodies_stop_bobbing_within_5_s`.
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn bodies_float_and_sink_as_archimedes_says() {
     let f = archimedes_tank();
     for (b, (want, tolerance)) in [(0.5, 0.05), (0.25, 0.12)].into_iter().enumerate() {
@@ -229,7 +230,7 @@ fn bodies_float_and_sink_as_archimedes_says() {
 /// small tank's sloshing keeps feeding it.
 #[test]
 #[ignore = "known limit: light planks bob at 1-3.5 cm/s after 5 s (docs/physics.md)"]
-fn floating_bodies_stop_bobbing_within_5_s() {
+fn known_limit_floating_bodies_stop_bobbing_within_5_s() {
     let f = archimedes_tank();
     for (b, want) in [0.5, 0.25].into_iter().enumerate() {
         assert!(
@@ -350,6 +351,7 @@ fn assert_nobody_inside(fluid: &Fluid, world: &BodyWorld, ps: &[ParticleState]) 
 /// never leaves the container (floor and walls hold it) over 2 000
 /// sub-steps, comes to rest on the floor, and no particle is left inside it.
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn a_thrown_ball_never_tunnels_and_traps_no_water() {
     let _serial = serial();
     let level = level(

@@ -107,6 +107,7 @@ fn run_for(fluid: &mut Fluid, seconds: f64) {
 }
 
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn resting_tank_is_incompressible_and_hydrostatic() {
     let _serial = serial();
     // A wide, shallow tank (0.36 × 0.24 × 0.36 m, 18 × 12 × 18 = 3 888
@@ -133,8 +134,14 @@ fn resting_tank_is_incompressible_and_hydrostatic() {
     let (mean, max) = compression(&ps, 1000.0);
     let vmax = ps.iter().map(|p| p.velocity.length()).fold(0.0, f32::max);
     eprintln!("tank: compression mean {mean:.2e} max {max:.2e}, vmax {vmax:.4} m/s");
-    assert!(mean <= 5e-4, "mean compression {mean}");
-    // settled: a free fall over the tank's height gives 2.2 m/s
+    // the density solve stops once its mean error is within
+    // `density_tolerance` (5e-4): a converged solve can leave no more
+    assert!(
+        mean <= params.density_tolerance as f64,
+        "mean compression {mean}"
+    );
+    // settled: a free fall over the tank's height gives 2.2 m/s; after 2 s
+    // what is left is the slosh of the first jolt, under 5 % of that
     assert!(vmax < 0.1, "still moving at {vmax} m/s");
     // pressure over depth in the bulk, a kernel support from every wall
     // and from the surface, averaged over a second (the tank's slosh
@@ -187,6 +194,7 @@ fn resting_tank_is_incompressible_and_hydrostatic() {
 }
 
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn dam_break_stays_incompressible_for_2000_substeps() {
     let _serial = serial();
     let (params, particles) = dam_break(2000);
@@ -302,6 +310,9 @@ fn momentum_is_conserved_without_gravity_and_walls() {
     assert!(stats.iterations[1] > 0, "the density solve did nothing");
     let drift = (momentum(&ps) - before).length();
     eprintln!("momentum drift {drift:.3e} of Σ m|v| = {scale:.3e}");
+    // exact in real numbers; in f32 each pair's two terms round apart by
+    // ~1e-7 of the force, over ~50 neighbours and ~30 sub-steps of both
+    // solves' iterations: 1e-4 of the momentum's scale is that round-off
     assert!(
         drift <= 1e-4 * scale,
         "momentum drifted by {drift} (scale {scale})"

@@ -33,6 +33,7 @@ fn frames(fluid: &mut Fluid, n: u32) {
 
 #[test]
 fn every_shipped_level_runs_headless() {
+    const FRAMES: u32 = 60;
     let g = gpu();
     let levels = available_levels();
     assert!(levels.len() >= 3, "levels: {levels:?}");
@@ -44,18 +45,20 @@ fn every_shipped_level_runs_headless() {
         };
         let mut fluid = build_fluid(&g.device, &g.queue, &level, &scene, size).unwrap();
         let opts = HeadlessOptions {
-            frames: 200,
+            // a simulated second: the dam break's surge has hit the far
+            // wall; the 100 000-sub-step soak is `onde --headless --soak`
+            frames: FRAMES,
             frame_dt: 1.0 / 60.0,
             ..Default::default()
         };
         let mut bodies = world(&fluid, &scene);
         let summary =
             run_headless(&g.device, &g.queue, &mut fluid, &mut bodies, &opts, |_| {}).unwrap();
-        assert_eq!(summary.frames, 200);
+        assert_eq!(summary.frames, FRAMES);
         // every frame simulates its 1/60 s, capped sub-steps or not
         assert!(
-            (summary.simulated - 200.0 / 60.0).abs() < 1e-3,
-            "{name}: {} s simulated in 200 frames",
+            (summary.simulated - FRAMES as f64 / 60.0).abs() < 1e-3,
+            "{name}: {} s simulated in {FRAMES} frames",
             summary.simulated
         );
         let ps = fluid.read_particles().unwrap();
@@ -136,6 +139,9 @@ fn dragging_a_collider_through_still_fluid_moves_it() {
     let still = flow_ahead_of_paddle(0.0);
     let dragged = flow_ahead_of_paddle(0.6);
     eprintln!("flow ahead of the paddle: still {still:.3} m/s, dragged {dragged:.3} m/s");
+    // settled for half a second, the tank still sways at a few cm/s; 5 cm/s
+    // is under a tenth of the paddle's speed, and 0.1 m/s (a sixth of it)
+    // is what the water it shoves must reach
     assert!(still.abs() < 0.05, "still paddle, fluid moving at {still}");
     assert!(
         dragged > 0.1,

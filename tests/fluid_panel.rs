@@ -7,7 +7,8 @@ mod common;
 use common::{assert_level_sane as assert_sane, gpu};
 use glam::Vec3;
 use onde_engine::fluid::controls::{
-    GRAVITY_RANGE, SPACING_RANGE, STIFFNESS_RANGE, SUBSTEP_RANGE, VISCOSITY_RANGE,
+    GRAVITY_RANGE, POINTER_RADIUS_RANGE, POINTER_STRENGTH_RANGE, SPACING_RANGE, STIFFNESS_RANGE,
+    SUBSTEP_RANGE, VISCOSITY_RANGE,
 };
 use onde_engine::fluid::{Controls, SizeOptions, SphHook};
 use onde_engine::{FluidHook, InteractionState, Scene, load_level};
@@ -17,6 +18,7 @@ use onde_sph::ParticleState;
 /// escape, not pinned to the walls) and no particle faster than Ritter's
 /// dam-break front for the container's depth.
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn panel_extremes_keep_the_fluid_stable() {
     panel_extremes(onde_sph::Solver::Dfsph, false);
 }
@@ -28,17 +30,17 @@ fn panel_extremes_keep_the_fluid_stable() {
 /// kinetic energy with 214 J released (+27 %); WCSPH 0 -> 303 J while the
 /// potential energy rose 10 J (its wall sum over-counts density at the
 /// container's edges, and k = 5000 turns that into a jolt). Run with
-/// `cargo test --test fluid_panel -- --ignored energy` once fixed; see
+/// `cargo test --test fluid_panel -- --ignored known_limit` once fixed; see
 /// `docs/physics.md`, Known limits.
 #[test]
-#[ignore]
-fn panel_extremes_conserve_energy_dfsph() {
+#[ignore = "known limit: the energy bound fails at the corners (docs/physics.md)"]
+fn known_limit_panel_extremes_conserve_energy_dfsph() {
     panel_extremes(onde_sph::Solver::Dfsph, true);
 }
 
 #[test]
-#[ignore]
-fn panel_extremes_conserve_energy_wcsph() {
+#[ignore = "known limit: the energy bound fails at the corners (docs/physics.md)"]
+fn known_limit_panel_extremes_conserve_energy_wcsph() {
     panel_extremes(onde_sph::Solver::Wcsph, true);
 }
 
@@ -164,4 +166,108 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     };
     assert!(hook.apply_params(bad).is_err());
     assert_eq!(hook.fluid().unwrap().params().stiffness, coarse.stiffness);
+}
+
+/// The settings a player can reach that no level uses, at once, for a
+/// simulated second: the finest spacing the slider allows, the stiffest
+/// fluid, perfectly bouncy frictionless walls (restitution 1, friction 0),
+/// and the pointer at its greatest strength and radius pushing down the
+/// middle of a small tank.
+fn extremes_for_a_second(solver: onde_sph::Solver) {
+    let _serial = common::serial();
+    let g = gpu();
+    let s = *SPACING_RANGE.start();
+    let tank = onde_sph::Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.6, 0.3));
+    let params = onde_sph::FluidParams {
+        solver,
+        particle_spacing: s,
+        stiffness: *STIFFNESS_RANGE.end(),
+        restitution: 1.0,
+        friction: 0.0,
+        max_substeps: *SUBSTEP_RANGE.end(),
+        container: tank,
+        ..onde_sph::FluidParams::default()
+    };
+    let block = onde_sph::Aabb::new(Vec3::ZERO, Vec3::new(0.3, 0.3, 0.3));
+    let particles = onde_sph::setup::fill_box(block, s);
+    let mut fluid = onde_sph::Fluid::new(&g.device, &g.queue, params, &particles).unwrap();
+    let d = *fluid.derived();
+    fluid
+        .set_pointer(Some(onde_sph::Pointer {
+            origin: Vec3::new(0.15, 1.0, 0.15),
+            direction: -Vec3::Y,
+            radius: *POINTER_RADIUS_RANGE.end(),
+            strength: *POINTER_STRENGTH_RANGE.end(),
+        }))
+        .unwrap();
+    let height = tank.max.y;
+    let gravity = params.gravity.length();
+    let mut worst = (0.0f64, 0.0f32);
+    let mut worst_stats = None;
+    while fluid.time() < 1.0 {
+        let mut enc = g.device.create_command_encoder(&Default::default());
+        fluid.step(&mut enc, 1.0 / 60.0);
+        g.queue.submit([enc.finish()]);
+        fluid.fetch_timings();
+        let ps = fluid.read_particles().unwrap();
+        common::assert_sane(&params, &ps);
+        let summary = onde_sph::export::Summary::of(&ps, 0.0, params.rest_density);
+        let v_max = ps.iter().map(|q| q.velocity.length()).fold(0.0, f32::max);
+        if summary.mean_density_error > worst.0 {
+            worst_stats = Some((fluid.solver_stats(), fluid.recorded_iterations()));
+        }
+        worst = (worst.0.max(summary.mean_density_error), worst.1.max(v_max));
+    }
+    eprintln!(
+        "{solver:?} extremes: {} particles, worst mean compression {:.2e} (solver, recorded iterations: {worst_stats:?}), fastest {:.2} m/s",
+        particles.len(),
+        worst.0,
+        worst.1
+    );
+    // the largest body force the fluid feels: gravity and the pointer
+    let accel = gravity + *POINTER_STRENGTH_RANGE.end();
+    match solver {
+        onde_sph::Solver::Wcsph => {
+            // the weakly compressible fluid's premise: a body force a over
+            // a depth H compresses it by a H / c² at the floor; twice that
+            // (a surge's impact) is the most a stable run may show on average
+            let bound = 2.0 * accel * height / (d.sound_speed * d.sound_speed);
+            assert!(
+                worst.0 < bound as f64,
+                "mean compression {} over 2 a H / c² = {bound}",
+                worst.0
+            );
+            // and a flow at Mach ≥ 0.5 compresses by 1/8 or more
+            assert!(
+                worst.1 < 0.5 * d.sound_speed,
+                "{} m/s is past half the speed of sound {}",
+                worst.1,
+                d.sound_speed
+            );
+        }
+        onde_sph::Solver::Dfsph => {
+            // Monaghan's 1 %, the density fluctuation SPH calls
+            // incompressible. The solve's own tolerance (0.05 %) is not met
+            // every frame here: its iteration budget, recorded from the
+            // frames before, lags a flow the pointer speeds up by 3 m/s a
+            // frame (measured 2026-12-16: 0.22 % at worst; 1.6 % before the
+            // sub-step bound counted the pointer's acceleration)
+            assert!(worst.0 < 0.01, "mean compression {} over 1 %", worst.0);
+        }
+    }
+    // nothing outruns what the pointer and gravity can give in a second
+    // from rest with no drag at all: (a_pointer + g) · 1 s
+    assert!(worst.1 < accel, "{} m/s from rest in 1 s", worst.1);
+}
+
+#[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
+fn extremes_hold_for_a_second_dfsph() {
+    extremes_for_a_second(onde_sph::Solver::Dfsph);
+}
+
+#[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
+fn extremes_hold_for_a_second_wcsph() {
+    extremes_for_a_second(onde_sph::Solver::Wcsph);
 }

@@ -130,7 +130,10 @@ fn foam_passes_match_the_cpu_twin() {
         "{compared} advected and {} newborn diffuse particles agree with the twin",
         born.len()
     );
-    assert!(compared > 50);
+    // the comparison above holds for every live slot; this only makes sure
+    // there were enough of them (the same floor as before the frame) that a
+    // kind's path was not skipped
+    assert!(compared > 50, "only {compared} diffuse particles compared");
 }
 
 /// The dam break's front makes spray and foam where it hits the far wall
@@ -138,6 +141,7 @@ fn foam_passes_match_the_cpu_twin() {
 /// resting pool, settled, makes none, and whatever was born in its first
 /// moments dies within the lifetime.
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn a_dam_break_foams_where_it_hits_and_a_resting_pool_does_not() {
     let _serial = serial();
     let (_, mut fluid) = dam_break();
@@ -162,6 +166,10 @@ fn a_dam_break_foams_where_it_hits_and_a_resting_pool_does_not() {
     eprintln!(
         "dam break: at most {most} diffuse particles alive; {right} particle-frames right, {left} left"
     );
+    // at 40 births per second per unit of potential, each of the surge's
+    // several hundred particles over the kinetic threshold gives one or more
+    // a frame: a hundred alive is a small fraction of what a working spawn
+    // makes, and a spawn whose potentials never pass the threshold makes 0
     assert!(
         most > 100,
         "the dam break made only {most} diffuse particles"

@@ -68,15 +68,25 @@ fn momentum_is_conserved_without_gravity_or_walls() {
 
 #[test]
 fn viscosity_only_removes_kinetic_energy() {
-    // almost no pressure: what changes the energy is viscosity
-    let (params, particles) = free_blob(23, 1.0, 1e-3);
+    // Almost no pressure, so what changes the energy is viscosity: at
+    // k = 4 Pa m³/kg a 1 % compression stores 0.05 J/m³ against the jitter's
+    // 125 J/m³ of kinetic energy, and the speed cap √k = 2 m/s stays above
+    // the fastest particle (0.87 m/s), so the cap removes nothing. The decay
+    // against an analytic rate is `viscosity.rs`; this is the sign.
+    let (params, particles) = free_blob(23, 1.0, 4.0);
     let params = FluidParams {
         viscosity: 2.0,
         ..params
     };
     let mut fluid = new_fluid(params, &particles);
     let m = fluid.derived().mass;
-    let mut last = kinetic_energy(m, &fluid.read_particles().unwrap());
+    let start = fluid.read_particles().unwrap();
+    let vmax = start
+        .iter()
+        .map(|p| p.velocity.length())
+        .fold(0.0, f32::max);
+    assert!(vmax < 0.5 * fluid.derived().max_speed, "the cap binds");
+    let mut last = kinetic_energy(m, &start);
     let first = last;
     for _ in 0..20 {
         run(&mut fluid, 5);
@@ -94,6 +104,7 @@ fn viscosity_only_removes_kinetic_energy() {
 }
 
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn resting_column_settles_without_clumping() {
     let s = 0.02;
     let params = FluidParams {
@@ -201,6 +212,7 @@ fn resting_column_settles_without_clumping() {
 }
 
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn dam_break_runs_2000_steps() {
     let (params, particles) = dam_break(4000);
     let mut fluid = new_fluid(params, &particles);

@@ -305,3 +305,59 @@ fn game_frame(solver: onde_sph::Solver) {
     }
     assert_sane(&params, &gp);
 }
+
+/// The passes over cells dispatch `num_cells + 1` threads; past 65 535
+/// workgroups of 64 the dispatch wraps into y. A container of 163³ cells
+/// (4.3 M, over the 4 194 240 one row of workgroups holds) with the fluid in
+/// its last cells: were the wrapped rows dropped or misindexed, those cells'
+/// ranges would stay empty and the density would be the particle's alone.
+#[test]
+fn density_is_right_in_cells_past_65535_workgroups() {
+    let base = FluidParams {
+        gravity: Vec3::ZERO,
+        ..common::wcsph::wcsph_defaults()
+    };
+    let h = base.particle_spacing * base.smoothing_ratio;
+    let size = 163.0 * 2.0 * h;
+    let params = FluidParams {
+        container: onde_sph::Aabb::new(Vec3::ZERO, Vec3::splat(size)),
+        ..base
+    };
+    let corner = Vec3::splat(size);
+    let mut particles = onde_sph::setup::fill_box(
+        onde_sph::Aabb::new(corner - Vec3::splat(0.32), corner),
+        params.particle_spacing,
+    );
+    jitter(
+        &mut particles,
+        &mut Rng(11),
+        0.2 * params.particle_spacing,
+        0.0,
+    );
+    for p in &mut particles {
+        p.position = p.position.clamp(params.container.min, params.container.max);
+    }
+    let mut fluid = new_fluid(params, &particles);
+    let d = *fluid.derived();
+    let threads = d.num_cells() as u64 + 1;
+    assert!(
+        threads > 65_535 * 64,
+        "{threads} cell threads fit one row of workgroups"
+    );
+    run(&mut fluid, 1);
+    let dbg = fluid.read_debug().unwrap();
+    let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, 0, None);
+    for (slot, &id) in dbg.order.iter().enumerate() {
+        let p = particles[id as usize].position;
+        let sum: f32 = particles
+            .iter()
+            .map(|q| onde_sph::kernel::w((p - q.position).length(), d.h))
+            .sum();
+        let expected = d.mass * sum + params.rest_density * cpu::wall_density_fraction(&sp, &[], p);
+        let got = dbg.sorted_state[slot][0];
+        assert!(
+            (got - expected).abs() < 1e-4 * expected,
+            "particle {id} at {p}: {got} vs {expected}"
+        );
+    }
+}

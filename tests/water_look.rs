@@ -119,6 +119,8 @@ fn the_thickness_is_the_water_crossed() {
         let t = thickness_at_centre(depth);
         let expected = depth * std::f32::consts::SQRT_2;
         eprintln!("pool {depth} m deep: thickness {t:.3} m, path {expected:.3} m");
+        // each splat integrates to its particle's volume, so only the
+        // surface's half spacing of partial cover is off: 0.02 m of 0.2
         assert!(
             (t - expected).abs() < 0.1 * expected,
             "pool {depth} m deep: thickness {t:.3} m along a path of {expected:.3} m"

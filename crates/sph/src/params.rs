@@ -154,9 +154,13 @@ impl DerivedParams {
     /// The longest sub-step a frame of `frame_dt` may take, for a fluid
     /// whose fastest particle moved at `v_max` in a recent frame: WCSPH's
     /// fixed bound, or DFSPH's [`Self::flow_dt`] of `v_max` raised by what
-    /// gravity can add in the frame.
-    pub fn substep_bound(&self, v_max: f32, frame_dt: f32) -> f32 {
-        self.flow_dt(v_max + self.gravity * frame_dt.max(0.0))
+    /// gravity and a further body acceleration `push` (the pointer's, m/s²)
+    /// can add in the frame. Without `push` a pointer at 200 m/s² outran
+    /// the bound: the speed cap clipped the flow and the compression
+    /// reached 1.6 % (tests/fluid_panel.rs, the extremes).
+    pub fn substep_bound(&self, v_max: f32, push: f32, frame_dt: f32) -> f32 {
+        let accel = self.gravity + push.abs();
+        self.flow_dt(v_max + accel * frame_dt.max(0.0))
     }
     /// The speed cap for a sub-step of `dt`: WCSPH's sound speed, or for
     /// DFSPH one spacing per sub-step (2.5 times the flow bound at λ = 0.4),

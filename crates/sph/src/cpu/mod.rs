@@ -89,7 +89,8 @@ impl CpuFluid {
     /// Sub-steps and their length for a frame of `dt`, as
     /// [`crate::Fluid::substeps_for`] chooses them.
     pub fn substeps_for(&self, dt: f32) -> (u32, f32) {
-        let bound = self.derived.substep_bound(self.v_max, dt);
+        let push = self.pointer.map_or(0.0, |p| p.strength);
+        let bound = self.derived.substep_bound(self.v_max, push, dt);
         substeps(dt, bound, self.params.max_substeps)
     }
 

@@ -235,7 +235,7 @@ impl Fluid {
 
     /// Sub-steps `step(dt)` would take, and their length: WCSPH's acoustic
     /// bound, or DFSPH's λ s / v_max from the last read-back largest speed,
-    /// raised by what gravity can add in the frame.
+    /// raised by what gravity and the pointer can add in the frame.
     pub fn substeps_for(&self, dt: f32) -> (u32, f32) {
         substeps(dt, self.substep_bound(dt), self.params.max_substeps)
     }
@@ -248,7 +248,8 @@ impl Fluid {
             .dfsph
             .as_ref()
             .map_or(0.0, |d| d.stats.latest().map_or(d.v_max, |s| s.max_speed));
-        self.derived.substep_bound(v_max, dt)
+        let push = self.pointer.map_or(0.0, |p| p.strength);
+        self.derived.substep_bound(v_max, push, dt)
     }
 
     /// The pass names of a sub-step of the running solver, in order.
