@@ -32,6 +32,7 @@ fn frames(fluid: &mut Fluid, n: u32) {
 }
 
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn every_shipped_level_runs_headless() {
     const FRAMES: u32 = 60;
     let g = gpu();

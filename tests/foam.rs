@@ -226,7 +226,8 @@ fn diffuse_particles_are_capped() {
     };
     fluid.set_foam(Some(settings)).unwrap();
     let mut ever = 0;
-    while fluid.time() < 0.6 {
+    // until the ring has wrapped twice (or the surge is over)
+    while fluid.time() < 0.6 && ever <= 2 * 64 {
         frame(&mut fluid, 1.0 / 60.0);
         let (slots, head) = fluid.read_foam().unwrap().unwrap();
         assert_eq!(slots.len(), 64);

@@ -116,11 +116,23 @@ fn gpu_density_equals_brute_force_sum() {
         p.position = p.position.clamp(params.container.min, params.container.max);
     }
     let mut fluid = new_fluid(params, &particles);
-    run(&mut fluid, 1);
+    assert_density_is_brute_force(&mut fluid, &params, &particles, 7);
+}
+
+/// After one step, every `every`-th particle's GPU density (in sorted
+/// order) equals the brute-force sum over all particles plus the walls'
+/// share, within f32 round-off (1e-4).
+fn assert_density_is_brute_force(
+    fluid: &mut onde_sph::Fluid,
+    params: &FluidParams,
+    particles: &[onde_sph::Particle],
+    every: usize,
+) {
+    run(fluid, 1);
     let dbg = fluid.read_debug().unwrap();
     let d = *fluid.derived();
-    let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, 0, None);
-    for (slot, &id) in dbg.order.iter().enumerate().step_by(7) {
+    let sp = onde_sph::gpu_types::SimParams::new(params, &d, particles.len() as u32, 0, 0, None);
+    for (slot, &id) in dbg.order.iter().enumerate().step_by(every) {
         let p = particles[id as usize].position;
         let sum: f32 = particles
             .iter()
@@ -130,7 +142,7 @@ fn gpu_density_equals_brute_force_sum() {
         let got = dbg.sorted_state[slot][0];
         assert!(
             (got - expected).abs() < 1e-4 * expected,
-            "particle {id}: {got} vs {expected}"
+            "particle {id} at {p}: {got} vs {expected}"
         );
     }
 }
@@ -344,20 +356,5 @@ fn density_is_right_in_cells_past_65535_workgroups() {
         threads > 65_535 * 64,
         "{threads} cell threads fit one row of workgroups"
     );
-    run(&mut fluid, 1);
-    let dbg = fluid.read_debug().unwrap();
-    let sp = onde_sph::gpu_types::SimParams::new(&params, &d, particles.len() as u32, 0, 0, None);
-    for (slot, &id) in dbg.order.iter().enumerate() {
-        let p = particles[id as usize].position;
-        let sum: f32 = particles
-            .iter()
-            .map(|q| onde_sph::kernel::w((p - q.position).length(), d.h))
-            .sum();
-        let expected = d.mass * sum + params.rest_density * cpu::wall_density_fraction(&sp, &[], p);
-        let got = dbg.sorted_state[slot][0];
-        assert!(
-            (got - expected).abs() < 1e-4 * expected,
-            "particle {id} at {p}: {got} vs {expected}"
-        );
-    }
+    assert_density_is_brute_force(&mut fluid, &params, &particles, 1);
 }

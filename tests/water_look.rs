@@ -215,6 +215,7 @@ fn settle(game: &mut Game, renderer: &Renderer, frames: u32) {
 /// water: where it differs from the same view without water (on OpenGL
 /// the surface keeps the water behind the walls, which the frame hides).
 #[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn a_resting_pool_is_flat() {
     let _serial = common::serial();
     let g = gpu();
