@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{Rng, gpu};
+use common::{Rng, gpu, serial};
 use onde_sph::read_buffer;
 use onde_sph::sort::RadixSort;
 use wgpu::util::DeviceExt;
@@ -13,7 +13,11 @@ fn gpu_sort(keys: &[u32], bits: u32) -> (Vec<u32>, Vec<u32>) {
 }
 
 /// Sorts `keys` with an existing sorter (of at least their length).
+/// One sort at a time: on OpenGL a submission holds the adapter's context
+/// while it runs, and a 1 M-key sort held it past the 6 s another test
+/// thread may wait for it (CI, 2026-12-16: "Could not lock adapter context").
 fn sort_with(sorter: &mut RadixSort, keys: &[u32], bits: u32) -> (Vec<u32>, Vec<u32>) {
+    let _serial = serial();
     let g = gpu();
     let n = keys.len() as u32;
     let vals: Vec<u32> = (0..n).collect();
