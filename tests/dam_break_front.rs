@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::{assert_sane, gpu, serial};
+use common::{assert_sane, fit_line, frame, gpu, serial};
 use glam::Vec3;
 use onde_sph::setup::fill_box;
 use onde_sph::{Aabb, Fluid, FluidParams, Solver};
@@ -59,10 +59,7 @@ fn front_curve(solver: Solver) -> Vec<(f32, f32)> {
     let mut curve = Vec::new();
     // frames of 1/240 s: T advances 0.04 a frame
     loop {
-        let mut enc = g.device.create_command_encoder(&Default::default());
-        fluid.step(&mut enc, 1.0 / 240.0);
-        g.queue.submit([enc.finish()]);
-        fluid.fetch_timings();
+        frame(&mut fluid, 1.0 / 240.0);
         let ps = fluid.read_particles().unwrap();
         let t = fluid.time() as f32 * time_scale;
         if t > 4.0 {
@@ -78,22 +75,6 @@ fn front_curve(solver: Solver) -> Vec<(f32, f32)> {
     curve
 }
 
-/// Least-squares slope dZ/dT of `(T, Z)` samples.
-fn slope(samples: &[(f32, f32)]) -> f32 {
-    let n = samples.len() as f32;
-    let (mt, mz) = samples
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (t, z)| (a + t / n, b + z / n));
-    samples
-        .iter()
-        .map(|(t, z)| (t - mt) * (z - mz))
-        .sum::<f32>()
-        / samples
-            .iter()
-            .map(|(t, _)| (t - mt) * (t - mt))
-            .sum::<f32>()
-}
-
 /// The surge's speed dZ/dT over 1.5 ≤ T ≤ 4 within 10 % of the
 /// experiment's, and the front at most 0.6 a ahead of or behind it.
 ///
@@ -107,7 +88,7 @@ fn slope(samples: &[(f32, f32)]) -> f32 {
 fn check(solver: Solver) {
     let curve = front_curve(solver);
     let reference: Vec<(f32, f32)> = curve.iter().map(|&(t, _)| (t, martin_moyce(t))).collect();
-    let (ours, theirs) = (slope(&curve), slope(&reference));
+    let (ours, theirs) = (fit_line(&curve).0, fit_line(&reference).0);
     let offset = curve
         .iter()
         .zip(&reference)

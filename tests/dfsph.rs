@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Rng, assert_field_matches, assert_sane, gpu, jitter, serial};
+use common::{Rng, assert_field_matches, assert_sane, fit_line, frame, gpu, jitter, serial};
 use glam::Vec3;
 use onde_sph::cpu::CpuFluid;
 use onde_sph::export::Summary;
@@ -13,18 +13,6 @@ use onde_sph::{Aabb, Fluid, FluidParams, Particle, ParticleState};
 fn new_fluid(params: FluidParams, particles: &[Particle]) -> Fluid {
     let g = gpu();
     Fluid::new(&g.device, &g.queue, params, particles).unwrap()
-}
-
-/// One frame of `dt`, submitted, its statistics fetched and waited for, so
-/// the next frame's time step is chosen from this one's speed.
-fn frame(fluid: &mut Fluid, dt: f32) -> onde_sph::StepReport {
-    let g = gpu();
-    let mut enc = g.device.create_command_encoder(&Default::default());
-    let report = fluid.step(&mut enc, dt);
-    g.queue.submit([enc.finish()]);
-    fluid.fetch_timings();
-    g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
-    report
 }
 
 /// Mean and max compression max(ρ − ρ0, 0) / ρ0, as the stats report it.
@@ -168,19 +156,14 @@ fn resting_tank_is_incompressible_and_hydrostatic() {
         })
         .map(|(p, &mp)| (p.position.y, mp))
         .collect();
-    let n = bulk.len() as f32;
-    let (my, mp) = bulk
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (y, p)| (a + y / n, b + p / n));
-    let slope = bulk.iter().map(|(y, p)| (y - my) * (p - mp)).sum::<f32>()
-        / bulk.iter().map(|(y, _)| (y - my) * (y - my)).sum::<f32>();
+    let (slope, floor) = fit_line(&bulk);
     let expected = 1000.0 * 9.81;
     eprintln!(
         "tank: {} bulk particles, dp/dy = {:.1} Pa/m vs ρ0 g = {expected:.1} ({:+.2} %), p at the floor {:.1} vs ρ0 g H = {:.1}",
         bulk.len(),
         -slope,
         100.0 * (-slope - expected) / expected,
-        mp - slope * my,
+        floor,
         expected * height
     );
     // The target is 2 %; measured +4.2 % (BENCHMARKS.md), so the

@@ -205,10 +205,7 @@ fn extremes_for_a_second(solver: onde_sph::Solver) {
     let mut worst = (0.0f64, 0.0f32);
     let mut worst_stats = None;
     while fluid.time() < 1.0 {
-        let mut enc = g.device.create_command_encoder(&Default::default());
-        fluid.step(&mut enc, 1.0 / 60.0);
-        g.queue.submit([enc.finish()]);
-        fluid.fetch_timings();
+        common::frame(&mut fluid, 1.0 / 60.0);
         let ps = fluid.read_particles().unwrap();
         common::assert_sane(&params, &ps);
         let summary = onde_sph::export::Summary::of(&ps, 0.0, params.rest_density);

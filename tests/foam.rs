@@ -4,21 +4,12 @@
 
 mod common;
 
-use common::{gpu, serial};
+use common::{frame, gpu, serial};
 use glam::{Vec3, Vec4};
 use onde_sph::cpu::foam::{FoamFluid, advect, spawn};
 use onde_sph::gpu_types::SimParams;
 use onde_sph::setup::fill_box;
 use onde_sph::{Aabb, DiffuseKind, DiffuseParticle, Fluid, FluidParams, FoamSettings};
-
-fn frame(fluid: &mut Fluid, dt: f32) {
-    let g = gpu();
-    let mut enc = g.device.create_command_encoder(&Default::default());
-    fluid.step(&mut enc, dt);
-    g.queue.submit([enc.finish()]);
-    fluid.fetch_timings();
-    g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
-}
 
 /// A column of water 0.3 m wide and 0.7 m tall released against the far
 /// wall of a 1.2 m tank: its front reaches √(2 g 0.7) ≈ 3.7 m/s, inside

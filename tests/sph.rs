@@ -5,7 +5,7 @@
 mod common;
 
 use common::wcsph::{dam_break, kinetic_energy, new_fluid, run, small_dam, wcsph_defaults};
-use common::{Rng, assert_sane, jitter};
+use common::{Rng, assert_sane, fit_line, jitter};
 use glam::Vec3;
 use onde_sph::setup::fill_box;
 use onde_sph::{Aabb, FluidParams, Particle, ParticleState};
@@ -194,13 +194,7 @@ fn resting_column_settles_without_clumping() {
         })
         .map(|p| (p.position.y, p.pressure))
         .collect();
-    let n = lower.len() as f32;
-    let (my, mp) = lower
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (y, p)| (a + y / n, b + p / n));
-    let slope = lower.iter().map(|(y, p)| (y - my) * (p - mp)).sum::<f32>()
-        / lower.iter().map(|(y, _)| (y - my) * (y - my)).sum::<f32>();
-    let bottom = mp - slope * my;
+    let (slope, bottom) = fit_line(&lower);
     let expected = 1000.0 * 9.81 * height;
     eprintln!(
         "column: bottom pressure {bottom:.1} Pa vs ρ0 g H = {expected:.1} Pa, slope {slope:.1}"

@@ -27,6 +27,35 @@ pub fn serial() -> std::sync::MutexGuard<'static, ()> {
     LOCK.lock().unwrap_or_else(|e| e.into_inner())
 }
 
+/// One frame of `dt`, submitted, its statistics fetched and waited for, so
+/// the next frame's time step is chosen from this one's speed.
+pub fn frame(fluid: &mut onde_sph::Fluid, dt: f32) -> onde_sph::StepReport {
+    let g = gpu();
+    let mut enc = g.device.create_command_encoder(&Default::default());
+    let report = fluid.step(&mut enc, dt);
+    g.queue.submit([enc.finish()]);
+    fluid.fetch_timings();
+    g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    report
+}
+
+/// Least-squares line through `(x, y)` samples: (slope, value at x = 0).
+pub fn fit_line(samples: &[(f32, f32)]) -> (f32, f32) {
+    let n = samples.len() as f32;
+    let (mx, my) = samples
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
+    let slope = samples
+        .iter()
+        .map(|(x, y)| (x - mx) * (y - my))
+        .sum::<f32>()
+        / samples
+            .iter()
+            .map(|(x, _)| (x - mx) * (x - mx))
+            .sum::<f32>();
+    (slope, my - slope * mx)
+}
+
 /// Small deterministic generator (xorshift), so failures reproduce.
 pub struct Rng(pub u64);
 
