@@ -105,5 +105,5 @@ fn store_error_sum(err: f32, lid: u32, wid: vec3<u32>, nwg: vec3<u32>) {
 }
 
 fn error_groups() -> u32 {
-    return (params.num_particles + WG - 1u) / WG;
+    return (steer.num_particles + WG - 1u) / WG;
 }

@@ -12,7 +12,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let p = sorted_pos[i].xyz;
     let h = params.h;
     let m = params.mass;
-    var sum = kernel_w(0.0, h);
+    var sum = kernel_w_self(h);
     var grad_sum = vec3<f32>(0.0);
     var grad_sq = 0.0;
     let count = neighbour_count(i);

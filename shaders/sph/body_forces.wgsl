@@ -16,7 +16,7 @@ override PRE_INTEGRATED: bool = true;  // DFSPH: sorted_vel is v(t + dt) before 
 const BODY_GROUPS: u32 = 32u;
 
 // per (body, workgroup): impulse (N s), angular impulse about the centre (N m s)
-@group(0) @binding(16) var<storage, read_write> body_partials: array<vec4<f32>>;
+@group(0) @binding(17) var<storage, read_write> body_partials: array<vec4<f32>>;
 
 var<workgroup> impulse_sums: array<vec3<f32>, 64>;
 var<workgroup> angular_sums: array<vec3<f32>, 64>;
@@ -26,7 +26,7 @@ fn body_share(b: u32, p: vec3<f32>) -> vec3<f32> {
     let h = params.h;
     let s = collider_surface(colliders[b], p);
     let g = -(2.0 / h) * wall_g(s.dist / h) * s.normal;
-    if params.wall_union == 0u {
+    if steer.wall_union == 0u {
         return g;
     }
     let empty = 1.0 - wall_density_fraction(p);
@@ -66,7 +66,8 @@ fn main(
     let reach = 4.0 * params.h;
     var impulse = vec3<f32>(0.0);
     var angular = vec3<f32>(0.0);
-    for (var i = wid.x * 64u + lid; i < params.num_particles; i += BODY_GROUPS * 64u) {
+    let n = steer.num_particles;
+    for (var i = wid.x * 64u + lid; i < n; i += BODY_GROUPS * 64u) {
         let p = sorted_pos[i].xyz;
         if collider_surface(colliders[b], p).dist > reach {
             continue;

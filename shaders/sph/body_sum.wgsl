@@ -4,9 +4,9 @@
 
 const BODY_GROUPS: u32 = 32u;
 
-@group(0) @binding(16) var<storage, read_write> body_partials: array<vec4<f32>>;
+@group(0) @binding(17) var<storage, read_write> body_partials: array<vec4<f32>>;
 // per body: impulse (N s), angular impulse (N m s), summed over the frame's sub-steps
-@group(0) @binding(17) var<storage, read_write> body_impulses: array<vec4<f32>>;
+@group(0) @binding(18) var<storage, read_write> body_impulses: array<vec4<f32>>;
 
 var<workgroup> impulse_sums: array<vec3<f32>, 32>;
 var<workgroup> angular_sums: array<vec3<f32>, 32>;

@@ -63,7 +63,15 @@ struct Collider {
 // cell_start[c] = first sorted slot whose key is >= c (num_cells + 1 entries),
 // so cells a..=b hold the slots cell_start[a] .. cell_start[b + 1].
 @group(0) @binding(10) var<storage, read_write> cell_start: array<u32>;
-@group(0) @binding(11) var<storage, read_write> colliders: array<Collider>;
+// A uniform, not storage: the solver's control passes then bind 16 storage
+// buffers, OpenGL's limit. MAX_COLLIDERS matches crates/sph/src/particle.rs.
+const MAX_COLLIDERS: u32 = 64u;
+@group(0) @binding(11) var<uniform> colliders: array<Collider, MAX_COLLIDERS>;
+// The same block bound again as read-only storage, read where a value ends a
+// loop or picks a branch. Mesa 22's lavapipe folds uniforms that steer
+// control flow into the kernel and, with no cache, compiles it again at every
+// bind (a dispatch 40-60 % slower, 6 MB a frame more; BENCHMARKS.md).
+@group(0) @binding(16) var<storage, read> steer: SimParams;
 
 const WG: u32 = 64u;
 const PI: f32 = 3.14159265358979;
@@ -116,6 +124,14 @@ fn kernel_w(r: f32, h: f32) -> f32 {
         return s * 0.25 * t * t * t;
     }
     return 0.0;
+}
+
+// K(0, h), the particle's own share, with no branch: kernel_w(0.0, h)'s
+// q < 1 test reads only a uniform, and Mesa 22's lavapipe compiles a kernel
+// with such a test again at every bind (issue 11: 4 compiles a frame, 40-60 %
+// slower and 6 MB a frame more where the container did not start at 0).
+fn kernel_w_self(h: f32) -> f32 {
+    return 1.0 / (PI * h * h * h);
 }
 
 // dK/dr for the pressure force, with the slope held at its q = 2/3 value
@@ -270,7 +286,7 @@ fn collider_surface(c: Collider, p: vec3<f32>) -> Surface {
 // keeps the seed's sum: with the union its resting column's pairs nearer
 // than 0.7 s doubled (49 -> 102 of 2 000 on OpenGL), past its clumping test.
 fn wall_density_fraction(p: vec3<f32>) -> f32 {
-    if params.wall_union == 0u {
+    if steer.wall_union == 0u {
         return wall_sum_fraction(p);
     }
     let h = params.h;
@@ -278,7 +294,8 @@ fn wall_density_fraction(p: vec3<f32>) -> f32 {
     let hi = (params.box_max - p) / h;
     var empty = (1.0 - wall_phi(lo.x)) * (1.0 - wall_phi(lo.y)) * (1.0 - wall_phi(lo.z))
               * (1.0 - wall_phi(hi.x)) * (1.0 - wall_phi(hi.y)) * (1.0 - wall_phi(hi.z));
-    for (var c = 0u; c < params.num_colliders; c++) {
+    let num_colliders = steer.num_colliders;
+    for (var c = 0u; c < num_colliders; c++) {
         if collider_far(colliders[c], p) {
             continue;
         }
@@ -290,7 +307,7 @@ fn wall_density_fraction(p: vec3<f32>) -> f32 {
 
 // Gradient of the wall volume fraction (points into the walls).
 fn wall_density_gradient(p: vec3<f32>) -> vec3<f32> {
-    if params.wall_union == 0u {
+    if steer.wall_union == 0u {
         return wall_sum_gradient(p);
     }
     return wall_terms(p).gradient;
@@ -303,7 +320,8 @@ fn wall_sum_fraction(p: vec3<f32>) -> f32 {
     let hi = (params.box_max - p) / h;
     var phi = wall_phi(lo.x) + wall_phi(lo.y) + wall_phi(lo.z)
             + wall_phi(hi.x) + wall_phi(hi.y) + wall_phi(hi.z);
-    for (var c = 0u; c < params.num_colliders; c++) {
+    let num_colliders = steer.num_colliders;
+    for (var c = 0u; c < num_colliders; c++) {
         if collider_far(colliders[c], p) {
             continue;
         }
@@ -319,7 +337,8 @@ fn wall_sum_gradient(p: vec3<f32>) -> vec3<f32> {
     let hi = (params.box_max - p) / h;
     let k = 2.0 / h;
     var g = k * vec3<f32>(wall_g(hi.x) - wall_g(lo.x), wall_g(hi.y) - wall_g(lo.y), wall_g(hi.z) - wall_g(lo.z));
-    for (var c = 0u; c < params.num_colliders; c++) {
+    let num_colliders = steer.num_colliders;
+    for (var c = 0u; c < num_colliders; c++) {
         if collider_far(colliders[c], p) {
             continue;
         }
@@ -355,7 +374,8 @@ fn wall_terms(p: vec3<f32>) -> WallTerms {
         empty *= (1.0 - phi_lo) * (1.0 - phi_hi);
         sum += (k * wall_g(hi[a]) / (1.0 - phi_hi) - k * wall_g(lo[a]) / (1.0 - phi_lo)) * n;
     }
-    for (var c = 0u; c < params.num_colliders; c++) {
+    let num_colliders = steer.num_colliders;
+    for (var c = 0u; c < num_colliders; c++) {
         let col = colliders[c];
         if collider_far(col, p) {
             continue;
@@ -403,7 +423,8 @@ fn constrain_watching(p_in: vec3<f32>, v_in: vec3<f32>, watched: u32) -> Constra
     var p = p_in;
     var v = v_in;
     var dv = vec3<f32>(0.0);
-    for (var c = 0u; c < params.num_colliders; c++) {
+    let num_colliders = steer.num_colliders;
+    for (var c = 0u; c < num_colliders; c++) {
         let col = colliders[c];
         if collider_far(col, p) {
             continue;
@@ -436,7 +457,7 @@ fn constrain_watching(p_in: vec3<f32>, v_in: vec3<f32>, watched: u32) -> Constra
 }
 
 fn pointer_accel(p: vec3<f32>) -> vec3<f32> {
-    if params.pointer_strength == 0.0 {
+    if steer.pointer_strength == 0.0 {
         return vec3<f32>(0.0);
     }
     let rel = p - params.pointer_origin;

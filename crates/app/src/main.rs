@@ -66,6 +66,9 @@ struct Cli {
     /// With --soak: sub-steps per level.
     #[arg(long, default_value_t = 100_000, requires = "soak", value_parser = clap::value_parser!(u64).range(1..))]
     soak_substeps: u64,
+    /// With --soak: soak this level only (repeat for more); default: every level.
+    #[arg(long = "soak-level", value_name = "NAME", requires = "soak")]
+    soak_levels: Vec<String>,
     /// With --headless: write a PLY file every --export-every frames into this folder.
     #[arg(long, requires = "headless")]
     export_dir: Option<PathBuf>,
@@ -241,10 +244,26 @@ fn progress(len: u64, template: &str) -> indicatif::ProgressBar {
 /// `--headless --soak`: every level for `--soak-substeps` sub-steps, one
 /// summary line each; fails if any level went unsound.
 fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
+    let entries = onde_engine::level::level_entries();
+    if let Some(unknown) = cli
+        .soak_levels
+        .iter()
+        .find(|name| !entries.iter().any(|e| &e.name == *name))
+    {
+        let known: Vec<&str> = entries.iter().map(|e| e.name.as_str()).collect();
+        anyhow::bail!(
+            "--soak-level: unknown level {} (levels: {})",
+            shown(std::path::Path::new(unknown)),
+            known.join(", ")
+        );
+    }
+    let chosen = entries
+        .into_iter()
+        .filter(|e| cli.soak_levels.is_empty() || cli.soak_levels.contains(&e.name));
     let gpu = onde_sph::device::headless()?;
     eprintln!("soak on {}", gpu.describe());
     let mut failed = Vec::new();
-    for entry in onde_engine::level::level_entries() {
+    for entry in chosen {
         let level = load_level(&entry.path)?;
         let scene = Scene::from_level(&level);
         let mut fluid = build_fluid(&gpu.device, &gpu.queue, &level, &scene, size)

@@ -173,3 +173,31 @@ fn sequence_every_writes_every_kth_frame() {
         assert_eq!(png_size(&dir.path().join(n)), (96, 64));
     }
 }
+
+#[test]
+fn soak_level_picks_the_levels_and_refuses_unknown_ones() {
+    let (code, _, err) = onde(&["--headless", "--soak", "--soak-level", "no_such_level"]);
+    assert_ne!(code, 0, "{err}");
+    assert!(
+        err.contains("--soak-level") && err.contains("no_such_level") && err.contains("pool"),
+        "{err}"
+    );
+    let (code, out, err) = onde(&[
+        "--headless",
+        "--soak",
+        "--soak-level",
+        "pool",
+        "--soak-substeps",
+        "8",
+        "--particles",
+        "1000",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().filter(|l| l.starts_with("soak ")).collect();
+    assert_eq!(lines.len(), 1, "{out}");
+    // the summary names the level by its own name ("Pool")
+    assert!(
+        lines[0].to_lowercase().starts_with("soak pool:") && lines[0].contains("NaN 0"),
+        "{out}"
+    );
+}

@@ -35,6 +35,22 @@ pub fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// The sub-step's parameter block bound again as read-only storage at a
+/// dynamic offset (`steer` in `shaders/sph/common.wgsl`): kernels read the
+/// values that steer their control flow from it, not from the uniform.
+pub fn steer(binding: u32, size: u64) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: true,
+            min_binding_size: wgpu::BufferSize::new(size),
+        },
+        count: None,
+    }
+}
+
 /// A 2-D float texture read with `textureLoad` by fragment shaders (not
 /// filterable: 16-bit float targets are read texel by texel).
 pub fn texture(binding: u32) -> wgpu::BindGroupLayoutEntry {
@@ -129,6 +145,19 @@ pub fn uniform_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Bu
         label: Some(label),
         size,
         usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+/// The simulation's parameter blocks: bound as a uniform and, for
+/// [`steer`], as read-only storage.
+pub fn params_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::UNIFORM
+            | wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     })
 }

@@ -9,8 +9,10 @@ use std::sync::{Arc, Mutex};
 use glam::Vec3;
 
 use crate::bindings::{self, storage};
+use crate::fluid::colliders_entry;
 use crate::gpu_types::SimParams;
 use crate::shaders::{self, compute_pipeline, compute_pipeline_with};
+use crate::validate::{COLLIDERS_BINDING, STEER_BINDING};
 use crate::{MAX_COLLIDERS, Solver};
 
 /// Workgroups per body of `sph::body_forces` (`BODY_GROUPS` in its shader).
@@ -107,7 +109,7 @@ impl BodyCoupling {
         let partials = buffer("sph::body_partials", IMPULSE_BYTES * BODY_GROUPS as u64);
         let impulses = buffer("sph::body_impulses", IMPULSE_BYTES);
         // only the bindings these passes use: nine storage buffers fit
-        // every adapter, where the whole group's fifteen plus two would not
+        // every adapter, where the whole group's fourteen plus three would not
         let params_size = size_of::<SimParams>() as u64;
         let stored = [
             (3, inputs.ext_forces),
@@ -116,9 +118,8 @@ impl BodyCoupling {
             (7, inputs.sorted_vel),
             (8, inputs.sorted_state),
             (9, inputs.sorted_accel),
-            (11, inputs.colliders),
-            (16, &partials),
-            (17, &impulses),
+            (17, &partials),
+            (18, &impulses),
         ];
         let mut entries = vec![bindings::uniform(
             0,
@@ -127,11 +128,23 @@ impl BodyCoupling {
             params_size,
         )];
         entries.extend(stored.iter().map(|(b, _)| storage(*b, false)));
+        entries.push(colliders_entry());
+        entries.push(bindings::steer(STEER_BINDING, params_size));
         let layout = bindings::layout(device, "sph::bodies", &entries);
-        let mut resources = vec![wgpu::BindGroupEntry {
-            binding: 0,
-            resource: bindings::slot(inputs.params, params_size),
-        }];
+        let mut resources = vec![
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: bindings::slot(inputs.params, params_size),
+            },
+            wgpu::BindGroupEntry {
+                binding: COLLIDERS_BINDING,
+                resource: inputs.colliders.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: STEER_BINDING,
+                resource: bindings::slot(inputs.params, params_size),
+            },
+        ];
         resources.extend(stored.iter().map(|(b, buf)| wgpu::BindGroupEntry {
             binding: *b,
             resource: buf.as_entire_binding(),
@@ -188,7 +201,7 @@ impl BodyCoupling {
             label: Some("sph::body_forces"),
             timestamp_writes,
         });
-        pass.set_bind_group(0, &self.group, &[offset]);
+        pass.set_bind_group(0, &self.group, &[offset, offset]);
         pass.set_pipeline(&self.forces);
         pass.dispatch_workgroups(BODY_GROUPS, bodies, 1);
         pass.set_pipeline(&self.sum);

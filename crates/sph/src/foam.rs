@@ -13,6 +13,7 @@ use crate::FluidError;
 use crate::bindings::{self, storage};
 use crate::gpu_types::SimParams;
 use crate::shaders::{self, compute_pipeline};
+use crate::validate::STEER_BINDING;
 
 /// How diffuse particles are born, move and die.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -258,6 +259,7 @@ impl Foam {
         let mut entries = vec![
             bindings::uniform(0, compute, true, params_size),
             bindings::uniform(20, compute, false, size_of::<FoamParams>() as u64),
+            bindings::steer(STEER_BINDING, params_size),
         ];
         entries.extend(stored.iter().map(|(b, _)| storage(*b, false)));
         let layout = bindings::layout(device, "sph::foam", &entries);
@@ -269,6 +271,10 @@ impl Foam {
             wgpu::BindGroupEntry {
                 binding: 20,
                 resource: uniform.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: STEER_BINDING,
+                resource: bindings::slot(inputs.params, params_size),
             },
         ];
         resources.extend(stored.iter().map(|(b, buf)| wgpu::BindGroupEntry {
@@ -317,7 +323,7 @@ impl Foam {
             label: Some("sph::foam"),
             timestamp_writes: None,
         });
-        pass.set_bind_group(0, &self.group, &[offset]);
+        pass.set_bind_group(0, &self.group, &[offset, offset]);
         pass.set_pipeline(&self.advect);
         let (x, y) = groups(fp.capacity);
         pass.dispatch_workgroups(x, y, 1);

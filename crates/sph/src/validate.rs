@@ -10,9 +10,19 @@ use crate::{
     sort,
 };
 
-/// Storage buffers bound by the sph and dfsph passes (`shaders/sph/common.wgsl`,
-/// `shaders/dfsph/common.wgsl`); the solver's control passes bind one more.
-pub(crate) const STORAGE_BINDINGS: u32 = 15;
+/// Buffers bound at 1..=15 by the sph and dfsph passes
+/// (`shaders/sph/common.wgsl`, `shaders/dfsph/common.wgsl`): storage but for
+/// the colliders, a uniform array.
+pub(crate) const BUFFER_BINDINGS: u32 = 15;
+/// The colliders' binding: a uniform, which keeps the storage buffers of the
+/// solver's control passes (the buffers, `steer` and their own) at OpenGL's 16.
+pub(crate) const COLLIDERS_BINDING: u32 = 11;
+/// Where every kernel also finds its sub-step's parameter block, as
+/// read-only storage (`steer` in `shaders/sph/common.wgsl`).
+pub(crate) const STEER_BINDING: u32 = BUFFER_BINDINGS + 1;
+/// Storage buffers a solver control pass sees: the buffers but the
+/// colliders, `steer`, and its indirect arguments.
+const STORAGE_PER_STAGE: u64 = BUFFER_BINDINGS as u64 - 1 + 1 + 1;
 
 /// Checks the input particles: finite and inside the container.
 pub(crate) fn validate_particles(
@@ -148,7 +158,7 @@ pub(crate) fn check_device(
     }
     check_limit(
         "max_storage_buffers_per_shader_stage",
-        STORAGE_BINDINGS as u64 + 1,
+        STORAGE_PER_STAGE,
         limits.max_storage_buffers_per_shader_stage as u64,
     )?;
     check_limit(

@@ -8,7 +8,7 @@ use wgpu::util::DeviceExt;
 use crate::bindings::{self, storage};
 use crate::gpu_types::{GpuCollider, MAX_NEIGHBOURS, SimParams};
 use crate::solver_stats::HEAD_BYTES;
-use crate::validate::STORAGE_BINDINGS;
+use crate::validate::{BUFFER_BINDINGS, COLLIDERS_BINDING, STEER_BINDING};
 use crate::{DerivedParams, MAX_COLLIDERS, MAX_SUBSTEPS, Particle};
 
 /// Bytes between the sub-steps' uniform blocks (the dynamic-offset
@@ -16,6 +16,19 @@ use crate::{DerivedParams, MAX_COLLIDERS, MAX_SUBSTEPS, Particle};
 pub(crate) const SLOT: u64 = 256;
 /// Threads per workgroup of the particle passes.
 pub(crate) const WG: u32 = 64;
+
+/// The colliders' uniform array (`MAX_COLLIDERS` in `shaders/sph/common.wgsl`).
+pub(crate) const COLLIDERS_BYTES: u64 = (size_of::<GpuCollider>() * MAX_COLLIDERS) as u64;
+
+/// The colliders' layout entry, shared by every pass that reads them.
+pub(crate) fn colliders_entry() -> wgpu::BindGroupLayoutEntry {
+    bindings::uniform(
+        COLLIDERS_BINDING,
+        wgpu::ShaderStages::COMPUTE,
+        false,
+        COLLIDERS_BYTES,
+    )
+}
 
 pub(crate) struct Buffers {
     pub params: wgpu::Buffer,
@@ -78,7 +91,7 @@ impl Buffers {
         let per_particle = |bytes: u64| if dfsph { bytes * n } else { 16 };
         let cells = derived.num_cells() as u64;
         Self {
-            params: bindings::uniform_buffer(device, "sph::params", SLOT * MAX_SUBSTEPS as u64),
+            params: bindings::params_buffer(device, "sph::params", SLOT * MAX_SUBSTEPS as u64),
             positions: init(
                 "sph::positions",
                 &vec4s(particles.iter().map(|p| (p.position, 0.0))),
@@ -95,11 +108,7 @@ impl Buffers {
             sorted_state: empty("sph::sorted_state", 8 * n, plain),
             sorted_accel: empty("sph::sorted_accel", 16 * n, plain),
             cell_start: empty("sph::cell_start", 4 * (cells + 1), plain),
-            colliders: empty(
-                "sph::colliders",
-                (size_of::<GpuCollider>() * MAX_COLLIDERS) as u64,
-                plain,
-            ),
+            colliders: bindings::uniform_buffer(device, "sph::colliders", COLLIDERS_BYTES),
             warm: empty("dfsph::warm", per_particle(16), plain),
             neighbours: empty(
                 "dfsph::neighbours",
@@ -127,7 +136,11 @@ impl Buffers {
             true,
             params_size,
         )];
-        entries.extend((1..=STORAGE_BINDINGS).map(|b| storage(b, false)));
+        entries.extend((1..=BUFFER_BINDINGS).map(|b| match b {
+            COLLIDERS_BINDING => colliders_entry(),
+            b => storage(b, false),
+        }));
+        entries.push(bindings::steer(STEER_BINDING, params_size));
         let layout = bindings::layout(device, "sph", &entries);
         let storage_buffers = [
             &self.positions,
@@ -146,9 +159,10 @@ impl Buffers {
             &self.sorted_solver,
             &self.solver,
         ];
-        debug_assert_eq!(storage_buffers.len(), STORAGE_BINDINGS as usize);
+        debug_assert_eq!(storage_buffers.len(), BUFFER_BINDINGS as usize);
         let resources = std::iter::once(bindings::slot(&self.params, params_size))
-            .chain(storage_buffers.iter().map(|b| b.as_entire_binding()));
+            .chain(storage_buffers.iter().map(|b| b.as_entire_binding()))
+            .chain(std::iter::once(bindings::slot(&self.params, params_size)));
         let group = bindings::group(device, "sph", &layout, resources);
         (layout, group)
     }

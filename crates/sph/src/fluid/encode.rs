@@ -49,7 +49,7 @@ impl Fluid {
             timestamp_writes: self.timestamps(timed, stage),
         });
         pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &self.bind_group, &[offset]);
+        pass.set_bind_group(0, &self.bind_group, &[offset, offset]);
         pass.dispatch_workgroups(x, y, 1);
     }
 
@@ -103,7 +103,7 @@ impl Fluid {
             label: Some(stage.label()),
             timestamp_writes: self.timestamps(timed, stage),
         });
-        pass.set_bind_group(0, &self.bind_group, &[offset]);
+        pass.set_bind_group(0, &self.bind_group, &[offset, offset]);
         pass.set_bind_group(1, &d.ctl_group, &[]);
         pass.set_pipeline(&dp.warm_start[solve]);
         pass.dispatch_workgroups(x, y, 1);

@@ -26,6 +26,7 @@ use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_SUBSTEPS, Particle, Pointer, Solver,
     SolverStats,
 };
+pub(crate) use buffers::colliders_entry;
 use buffers::{Buffers, SLOT, vec4s};
 pub use debug::DebugState;
 
