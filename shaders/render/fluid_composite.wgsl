@@ -13,6 +13,9 @@
 //   deep water turns blue-green; light scattered in the water fills in
 //   what was absorbed.
 // - Schlick's Fresnel reflects the sky; the sun adds a highlight.
+// The view's switches (debug view, colour mode) pick with select, not with a
+// branch: Mesa 22's lavapipe compiles a shader again at every bind when a
+// branch reads only uniforms.
 
 @group(1) @binding(0) var<uniform> camera: Camera;
 @group(2) @binding(0) var surface: texture_2d<f32>;   // filtered distance (two halves), attribute
@@ -74,12 +77,10 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
             nearest = min(nearest, dist[k]);
         }
     }
-    if fv.debug == 1u {
-        return paint(vec3<f32>(select(0.0, 1.0, coverage >= 0.5)), 0.0);
-    }
+    let coverage_view = fv.debug == 1u;
     // coverage 0.5 is the silhouette; a ramp a surface texel wide antialiases it
     let alpha = clamp((coverage - 0.25) * 2.0, 0.0, 1.0);
-    if alpha <= 0.0 {
+    if alpha <= 0.0 && !coverage_view {
         discard;
     }
     var d = 0.0;
@@ -105,9 +106,6 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
     d /= w_sum;
     shade /= w_sum;
     trust /= w_sum;
-    if fv.debug == 2u {
-        return paint(vec3<f32>(depth_through), 0.0); // thickness, 1 m = white
-    }
     n = normalize(n + vec3<f32>(0.0, 0.0, 1e-6));
     let pos = view_point_uv(uv, d);
     let here = project(pos);
@@ -126,20 +124,16 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
     }
     let seen = textureLoad(backdrop, seen_at, 0).rgb;
 
-    var sigma = fv.absorption.xyz;
-    var scatter = vec3<f32>(0.02, 0.16, 0.22);
-    if fv.mode == 0u {
-        // fast water is aerated: it scatters white and lets less through
-        let fast = clamp(shade / 3.0, 0.0, 1.0);
-        scatter = mix(scatter, vec3<f32>(0.75, 0.85, 0.9), fast * fast);
-        sigma += vec3<f32>(12.0 * fast * fast);
-    } else if fv.mode == 1u {
-        scatter = density_tint(shade);
-        sigma = vec3<f32>(12.0);
-    } else if fv.mode == 3u {
-        scatter = density_tint(0.06 * clamp(shade, 0.0, 1.0) - 0.03);
-        sigma = vec3<f32>(12.0);
-    }
+    let water = vec3<f32>(0.02, 0.16, 0.22);
+    // speed (mode 0): fast water is aerated, it scatters white and lets less through
+    let fast = clamp(shade / 3.0, 0.0, 1.0);
+    var scatter = mix(water, vec3<f32>(0.75, 0.85, 0.9), fast * fast);
+    var sigma = fv.absorption.xyz + vec3<f32>(12.0 * fast * fast);
+    // density (1) and pressure (3) tint an opaque fluid; water (2) is plain
+    let tinted = fv.mode == 1u || fv.mode == 3u;
+    let tint = density_tint(select(shade, 0.06 * clamp(shade, 0.0, 1.0) - 0.03, fv.mode == 3u));
+    scatter = select(select(water, tint, tinted), scatter, fv.mode == 0u);
+    sigma = select(select(fv.absorption.xyz, vec3<f32>(12.0), tinted), sigma, fv.mode == 0u);
     let l = normalize((camera.view * vec4<f32>(camera.sun_dir.xyz, 0.0)).xyz);
     let ambient = camera.sun_color.w;
     let lit = ambient + (1.0 - ambient) * (0.5 + 0.5 * max(dot(n, l), 0.0));
@@ -154,5 +148,11 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
     color = mix(color, sky, fresnel);
     let h = normalize(l + v);
     color += pow(max(dot(n, h), 0.0), 200.0) * 1.5 * trust * camera.sun_color.rgb;
-    return paint(mix(behind.rgb, color, alpha), here.z);
+    // debug views: 1 the coverage, 2 the thickness (1 m = white)
+    let debug_color = select(vec3<f32>(depth_through), vec3<f32>(select(0.0, 1.0, coverage >= 0.5)), coverage_view);
+    let debug_view = fv.debug == 1u || fv.debug == 2u;
+    return paint(
+        select(mix(behind.rgb, color, alpha), debug_color, debug_view),
+        select(here.z, 0.0, debug_view),
+    );
 }

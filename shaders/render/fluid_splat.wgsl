@@ -44,13 +44,10 @@ fn splat(vi: u32, position: vec4<f32>, velocity: vec4<f32>, radius: f32) -> Spla
     out.clip = fv.proj * vec4<f32>(center + vec3<f32>(uv * radius, 0.0), 1.0);
     out.uv = uv;
     out.center_view = center;
-    if fv.mode == 1u {
-        out.shade = (position.w - fv.rest_density) / fv.rest_density;
-    } else if fv.mode == 3u {
-        out.shade = velocity.w / 1e4; // 10 kPa = 1 m of water, full scale
-    } else {
-        out.shade = length(velocity.xyz);
-    }
+    // a select, not a branch, on the mode (see fluid_composite.wgsl)
+    let compression = (position.w - fv.rest_density) / fv.rest_density;
+    let pressure = velocity.w / 1e4; // 10 kPa = 1 m of water, full scale
+    out.shade = select(select(length(velocity.xyz), pressure, fv.mode == 3u), compression, fv.mode == 1u);
     return out;
 }
 

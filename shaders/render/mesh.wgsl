@@ -43,10 +43,11 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let v = to_eye / max(dist, 1e-4);
     let h = normalize(l + v);
 
-    var albedo = object.color.rgb;
-    if object.params.z > 0.0 {
-        albedo = albedo * checker(in.world, object.params.z);
-    }
+    // selects, not branches, on the object's values: every entity binds its
+    // own uniform offset, and Mesa 22's lavapipe compiles a shader again at
+    // every bind when a branch reads only uniforms
+    let checkered = object.params.z > 0.0;
+    let albedo = object.color.rgb * select(1.0, checker(in.world, select(1.0, object.params.z, checkered)), checkered);
     let highlight = object.color.a;
 
     let diffuse = max(dot(n, l), 0.0);
@@ -54,10 +55,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let ambient = mix(GROUND_AMBIENT, SKY_AMBIENT, n.y * 0.5 + 0.5) * camera.sun_color.w;
     var color = albedo * (ambient + camera.sun_color.rgb * diffuse) + camera.sun_color.rgb * spec;
 
-    if highlight > 0.0 {
-        let rim = pow(1.0 - max(dot(n, v), 0.0), 2.0);
-        color = color * 1.3 + vec3<f32>(0.10, 0.08, 0.02) + vec3<f32>(1.0, 0.75, 0.25) * rim * 0.8;
-    }
+    let rim = pow(1.0 - max(dot(n, v), 0.0), 2.0);
+    let lit_up = color * 1.3 + vec3<f32>(0.10, 0.08, 0.02) + vec3<f32>(1.0, 0.75, 0.25) * rim * 0.8;
+    color = select(color, lit_up, highlight > 0.0);
 
     let fog = 1.0 - exp(-dist * camera.sun_dir.w);
     color = mix(color, FOG_COLOR, clamp(fog, 0.0, 1.0));

@@ -60,16 +60,14 @@ fn vs_main(
     out.uv = uv * 1.15;
     out.center_view = center;
     let speed = length(velocity.xyz);
-    if style.mode == 0u {
-        out.color = ramp(speed / style.speed_scale);
-    } else if style.mode == 1u {
-        out.color = density_ramp((position.w - style.rest_density) / style.rest_density);
-    } else if style.mode == 3u {
-        // 10 kPa, the pressure 1 m under water, full scale
-        out.color = density_ramp(0.03 * (2.0 * clamp(velocity.w / 1e4, 0.0, 1.0) - 1.0));
-    } else {
-        out.color = ramp(0.35 + 0.15 * clamp(speed / style.speed_scale, 0.0, 1.0));
-    }
+    // selects, not branches, on the mode: Mesa 22's lavapipe compiles a
+    // shader again at every bind when a branch reads only uniforms
+    let by_speed = ramp(speed / style.speed_scale);
+    let by_density = density_ramp((position.w - style.rest_density) / style.rest_density);
+    // 10 kPa, the pressure 1 m under water, full scale
+    let by_pressure = density_ramp(0.03 * (2.0 * clamp(velocity.w / 1e4, 0.0, 1.0) - 1.0));
+    let plain = ramp(0.35 + 0.15 * clamp(speed / style.speed_scale, 0.0, 1.0));
+    out.color = select(select(select(plain, by_pressure, style.mode == 3u), by_density, style.mode == 1u), by_speed, style.mode == 0u);
     return out;
 }
 

@@ -142,6 +142,10 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if let Err(e) = check_soak_levels(&cli.soak_levels) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     let result = run(cli, path);
     // temporary files of an interrupted run are gone by now (their
     // OutputFiles dropped); remove any a panic or a device left
@@ -241,12 +245,10 @@ fn progress(len: u64, template: &str) -> indicatif::ProgressBar {
     bar
 }
 
-/// `--headless --soak`: every level for `--soak-substeps` sub-steps, one
-/// summary line each; fails if any level went unsound.
-fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
+/// Every `--soak-level` names a level; else the message lists them.
+fn check_soak_levels(names: &[String]) -> anyhow::Result<()> {
     let entries = onde_engine::level::level_entries();
-    if let Some(unknown) = cli
-        .soak_levels
+    if let Some(unknown) = names
         .iter()
         .find(|name| !entries.iter().any(|e| &e.name == *name))
     {
@@ -257,7 +259,13 @@ fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
             known.join(", ")
         );
     }
-    let chosen = entries
+    Ok(())
+}
+
+/// `--headless --soak`: every level for `--soak-substeps` sub-steps, one
+/// summary line each; fails if any level went unsound.
+fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
+    let chosen = onde_engine::level::level_entries()
         .into_iter()
         .filter(|e| cli.soak_levels.is_empty() || cli.soak_levels.contains(&e.name));
     let gpu = onde_sph::device::headless()?;

@@ -177,7 +177,7 @@ fn sequence_every_writes_every_kth_frame() {
 #[test]
 fn soak_level_picks_the_levels_and_refuses_unknown_ones() {
     let (code, _, err) = onde(&["--headless", "--soak", "--soak-level", "no_such_level"]);
-    assert_ne!(code, 0, "{err}");
+    assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("--soak-level") && err.contains("no_such_level") && err.contains("pool"),
         "{err}"
