@@ -15,7 +15,8 @@
 // - Schlick's Fresnel reflects the sky; the sun adds a highlight.
 // The view's switches (debug view, colour mode) pick with select, not with a
 // branch: Mesa 22's lavapipe compiles a shader again at every bind when a
-// branch reads only uniforms.
+// branch reads only uniforms (tests/uniform_branches.rs); && and || would
+// branch, so they are & and | here.
 
 @group(1) @binding(0) var<uniform> camera: Camera;
 @group(2) @binding(0) var surface: texture_2d<f32>;   // filtered distance (two halves), attribute
@@ -80,7 +81,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
     let coverage_view = fv.debug == 1u;
     // coverage 0.5 is the silhouette; a ramp a surface texel wide antialiases it
     let alpha = clamp((coverage - 0.25) * 2.0, 0.0, 1.0);
-    if alpha <= 0.0 && !coverage_view {
+    if (alpha <= 0.0) & !coverage_view {
         discard;
     }
     var d = 0.0;
@@ -130,7 +131,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
     var scatter = mix(water, vec3<f32>(0.75, 0.85, 0.9), fast * fast);
     var sigma = fv.absorption.xyz + vec3<f32>(12.0 * fast * fast);
     // density (1) and pressure (3) tint an opaque fluid; water (2) is plain
-    let tinted = fv.mode == 1u || fv.mode == 3u;
+    let tinted = (fv.mode == 1u) | (fv.mode == 3u);
     let tint = density_tint(select(shade, 0.06 * clamp(shade, 0.0, 1.0) - 0.03, fv.mode == 3u));
     scatter = select(select(water, tint, tinted), scatter, fv.mode == 0u);
     sigma = select(select(fv.absorption.xyz, vec3<f32>(12.0), tinted), sigma, fv.mode == 0u);
@@ -150,7 +151,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
     color += pow(max(dot(n, h), 0.0), 200.0) * 1.5 * trust * camera.sun_color.rgb;
     // debug views: 1 the coverage, 2 the thickness (1 m = white)
     let debug_color = select(vec3<f32>(depth_through), vec3<f32>(select(0.0, 1.0, coverage >= 0.5)), coverage_view);
-    let debug_view = fv.debug == 1u || fv.debug == 2u;
+    let debug_view = (fv.debug == 1u) | (fv.debug == 2u);
     return paint(
         select(mix(behind.rgb, color, alpha), debug_color, debug_view),
         select(here.z, 0.0, debug_view),

@@ -71,6 +71,7 @@ const MAX_COLLIDERS: u32 = 64u;
 // loop or picks a branch. Mesa 22's lavapipe folds uniforms that steer
 // control flow into the kernel and, with no cache, compiles it again at every
 // bind (a dispatch 40-60 % slower, 6 MB a frame more; BENCHMARKS.md).
+// tests/uniform_branches.rs checks every shader for such a branch.
 @group(0) @binding(16) var<storage, read> steer: SimParams;
 
 const WG: u32 = 64u;
