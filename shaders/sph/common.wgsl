@@ -129,8 +129,9 @@ fn kernel_w(r: f32, h: f32) -> f32 {
 
 // K(0, h), the particle's own share, with no branch: kernel_w(0.0, h)'s
 // q < 1 test reads only a uniform, and Mesa 22's lavapipe compiles a kernel
-// with such a test again at every bind (issue 11: 4 compiles a frame, 40-60 %
-// slower and 6 MB a frame more where the container did not start at 0).
+// with such a test again at every bind (with `steer` below, the last of the
+// 8 compiles a frame it made where the container did not start at 0;
+// BENCHMARKS.md).
 fn kernel_w_self(h: f32) -> f32 {
     return 1.0 / (PI * h * h * h);
 }
