@@ -392,6 +392,33 @@ fn a_thrown_ball_never_tunnels_and_traps_no_water() {
     );
 }
 
+/// A caller that records frames without waiting for the GPU (a game loop
+/// that runs ahead) still hands the bodies the previous frame's forces,
+/// never none or older ones: stale forces make light bodies overshoot (a
+/// soak that ran ahead threw the harbour's planks, 68 sub-steps a frame).
+#[test]
+fn body_forces_are_one_frame_late_however_far_the_caller_runs_ahead() {
+    let _serial = serial();
+    let level = coupled_tank("Dfsph");
+    let (mut fluid, mut world) = start(&level);
+    let g = gpu();
+    let mut end_of_last = None;
+    for frame in 0..8 {
+        let got = fluid.body_forces().map(|f| f.time);
+        assert_eq!(
+            got, end_of_last,
+            "frame {frame}: forces of the fluid time {got:?}, want the last frame's"
+        );
+        world.advance(&mut fluid, 1.0 / 60.0).unwrap();
+        let mut enc = g.device.create_command_encoder(&Default::default());
+        fluid.step(&mut enc, 1.0 / 60.0);
+        g.queue.submit([enc.finish()]);
+        fluid.fetch_timings();
+        // no poll: the next frame is recorded while the GPU may be on this one
+        end_of_last = Some(fluid.time());
+    }
+}
+
 /// With gravity off, a ball shot through a floating blob of water: the
 /// total momentum of the ball and the fluid stays what the ball started
 /// with (plus the last frame's impulse, which the ball receives next frame).

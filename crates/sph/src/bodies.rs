@@ -1,7 +1,8 @@
 //! Two-way coupling with rigid bodies, the fluid's half: the impulse and
 //! angular impulse each coupled collider (a dynamic body) received from the
 //! fluid in a frame, summed on the GPU (`sph::body_forces`, `sph::body_sum`)
-//! and read back without stalling, as the solver's statistics are. The body
+//! and read back through a ring, as the solver's statistics are, but always
+//! the previous frame's (see `BodyCoupling::take`). The body
 //! side (integration, contacts) is the caller's: the engine uses rapier.
 
 use std::sync::{Arc, Mutex};
@@ -75,6 +76,8 @@ pub(crate) struct BodyCoupling {
     /// The newest frame arrived and not yet taken, and the fluid time of
     /// the newest ever arrived (an older frame mapped late is dropped).
     latest: Arc<Mutex<(Option<BodyForces>, f64)>>,
+    /// To wait for a read-back still in flight (see `BodyCoupling::take`).
+    device: wgpu::Device,
 }
 
 /// Bytes of the per-body impulse buffer: two `vec4`s per possible body.
@@ -180,6 +183,7 @@ impl BodyCoupling {
             impulses,
             ring,
             latest: Arc::new(Mutex::new((None, f64::NEG_INFINITY))),
+            device: device.clone(),
         }
     }
 
@@ -257,8 +261,17 @@ impl BodyCoupling {
         }
     }
 
-    /// The newest frame's impulses that arrived since the last call.
+    /// The newest frame's impulses that arrived since the last call,
+    /// waiting for a read-back still in flight first: the bodies then get
+    /// the previous frame's forces however far the caller runs ahead of the
+    /// GPU. Two frames late, light bodies overshoot and feed the fluid
+    /// (a soak that did not wait threw the harbour's planks and took 68
+    /// sub-steps a frame).
     pub fn take(&self) -> Option<BodyForces> {
+        if self.ring.iter().any(|s| *s.busy.lock().unwrap()) {
+            // a lost device shows up in the next submit's error instead
+            let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+        }
         self.latest.lock().unwrap().0.take()
     }
 }

@@ -442,9 +442,9 @@ impl Fluid {
     }
 
     /// What the fluid gave the coupled colliders (the dynamic bodies, the
-    /// head of the list) in the newest frame read back since the last call,
-    /// without stalling: a frame or two late in a window, the previous
-    /// frame where the caller waits for the GPU (headless runs, tests).
+    /// head of the list) in the newest frame read back since the last call:
+    /// always the previous frame's, waiting for its read-back if the GPU is
+    /// still on it (so a caller that runs ahead gets the same physics).
     pub fn body_forces(&self) -> Option<BodyForces> {
         self.bodies.take()
     }
