@@ -51,6 +51,39 @@ pub fn steer(binding: u32, size: u64) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// The sub-step's parameter block, bound twice at the same slot of
+/// `buffer`: the uniform at binding 0 and `steer` at `STEER_BINDING` (see
+/// [`steer`]). Layout entries, in that order.
+pub(crate) fn sim_params_entries() -> [wgpu::BindGroupLayoutEntry; 2] {
+    let size = size_of::<crate::gpu_types::SimParams>() as u64;
+    [
+        uniform(0, wgpu::ShaderStages::COMPUTE, true, size),
+        steer(crate::validate::STEER_BINDING, size),
+    ]
+}
+
+/// The bind group entries of [`sim_params_entries`], both on `buffer`.
+pub(crate) fn sim_params_resources(buffer: &wgpu::Buffer) -> [wgpu::BindGroupEntry<'_>; 2] {
+    let size = size_of::<crate::gpu_types::SimParams>() as u64;
+    let [a, b] = sim_params_entries().map(|e| e.binding);
+    [
+        wgpu::BindGroupEntry {
+            binding: a,
+            resource: slot(buffer, size),
+        },
+        wgpu::BindGroupEntry {
+            binding: b,
+            resource: slot(buffer, size),
+        },
+    ]
+}
+
+/// The dynamic offsets of a group with [`sim_params_entries`] (its only
+/// dynamic bindings): one sub-step's slot, for both.
+pub(crate) fn sim_params_offsets(offset: u32) -> [u32; 2] {
+    [offset, offset]
+}
+
 /// A 2-D float texture read with `textureLoad` by fragment shaders (not
 /// filterable: 16-bit float targets are read texel by texel).
 pub fn texture(binding: u32) -> wgpu::BindGroupLayoutEntry {

@@ -11,9 +11,8 @@ use glam::Vec3;
 
 use crate::bindings::{self, storage};
 use crate::fluid::colliders_entry;
-use crate::gpu_types::SimParams;
 use crate::shaders::{self, compute_pipeline, compute_pipeline_with};
-use crate::validate::{COLLIDERS_BINDING, STEER_BINDING};
+use crate::validate::COLLIDERS_BINDING;
 use crate::{MAX_COLLIDERS, Solver};
 
 /// Workgroups per body of `sph::body_forces` (`BODY_GROUPS` in its shader).
@@ -113,7 +112,6 @@ impl BodyCoupling {
         let impulses = buffer("sph::body_impulses", IMPULSE_BYTES);
         // only the bindings these passes use: nine storage buffers fit
         // every adapter, where the whole group's fourteen plus three would not
-        let params_size = size_of::<SimParams>() as u64;
         let stored = [
             (3, inputs.ext_forces),
             (5, inputs.order),
@@ -124,30 +122,15 @@ impl BodyCoupling {
             (17, &partials),
             (18, &impulses),
         ];
-        let mut entries = vec![bindings::uniform(
-            0,
-            wgpu::ShaderStages::COMPUTE,
-            true,
-            params_size,
-        )];
+        let mut entries: Vec<_> = bindings::sim_params_entries().into();
         entries.extend(stored.iter().map(|(b, _)| storage(*b, false)));
         entries.push(colliders_entry());
-        entries.push(bindings::steer(STEER_BINDING, params_size));
         let layout = bindings::layout(device, "sph::bodies", &entries);
-        let mut resources = vec![
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: bindings::slot(inputs.params, params_size),
-            },
-            wgpu::BindGroupEntry {
-                binding: COLLIDERS_BINDING,
-                resource: inputs.colliders.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: STEER_BINDING,
-                resource: bindings::slot(inputs.params, params_size),
-            },
-        ];
+        let mut resources: Vec<_> = bindings::sim_params_resources(inputs.params).into();
+        resources.push(wgpu::BindGroupEntry {
+            binding: COLLIDERS_BINDING,
+            resource: inputs.colliders.as_entire_binding(),
+        });
         resources.extend(stored.iter().map(|(b, buf)| wgpu::BindGroupEntry {
             binding: *b,
             resource: buf.as_entire_binding(),
@@ -205,7 +188,7 @@ impl BodyCoupling {
             label: Some("sph::body_forces"),
             timestamp_writes,
         });
-        pass.set_bind_group(0, &self.group, &[offset, offset]);
+        pass.set_bind_group(0, &self.group, &bindings::sim_params_offsets(offset));
         pass.set_pipeline(&self.forces);
         pass.dispatch_workgroups(BODY_GROUPS, bodies, 1);
         pass.set_pipeline(&self.sum);

@@ -11,9 +11,7 @@ use glam::Vec3;
 
 use crate::FluidError;
 use crate::bindings::{self, storage};
-use crate::gpu_types::SimParams;
 use crate::shaders::{self, compute_pipeline};
-use crate::validate::STEER_BINDING;
 
 /// How diffuse particles are born, move and die.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -246,8 +244,6 @@ impl Foam {
         let head = buffer("sph::foam head", 16, false);
         let uniform =
             bindings::uniform_buffer(device, "sph::foam params", size_of::<FoamParams>() as u64);
-        let params_size = size_of::<SimParams>() as u64;
-        let compute = wgpu::ShaderStages::COMPUTE;
         let stored = [
             (6, inputs.sorted_pos),
             (7, inputs.sorted_vel),
@@ -256,27 +252,20 @@ impl Foam {
             (22, &velocities),
             (23, &head),
         ];
-        let mut entries = vec![
-            bindings::uniform(0, compute, true, params_size),
-            bindings::uniform(20, compute, false, size_of::<FoamParams>() as u64),
-            bindings::steer(STEER_BINDING, params_size),
-        ];
+        let mut entries: Vec<_> = bindings::sim_params_entries().into();
+        entries.push(bindings::uniform(
+            20,
+            wgpu::ShaderStages::COMPUTE,
+            false,
+            size_of::<FoamParams>() as u64,
+        ));
         entries.extend(stored.iter().map(|(b, _)| storage(*b, false)));
         let layout = bindings::layout(device, "sph::foam", &entries);
-        let mut resources = vec![
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: bindings::slot(inputs.params, params_size),
-            },
-            wgpu::BindGroupEntry {
-                binding: 20,
-                resource: uniform.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: STEER_BINDING,
-                resource: bindings::slot(inputs.params, params_size),
-            },
-        ];
+        let mut resources: Vec<_> = bindings::sim_params_resources(inputs.params).into();
+        resources.push(wgpu::BindGroupEntry {
+            binding: 20,
+            resource: uniform.as_entire_binding(),
+        });
         resources.extend(stored.iter().map(|(b, buf)| wgpu::BindGroupEntry {
             binding: *b,
             resource: buf.as_entire_binding(),
@@ -323,7 +312,7 @@ impl Foam {
             label: Some("sph::foam"),
             timestamp_writes: None,
         });
-        pass.set_bind_group(0, &self.group, &[offset, offset]);
+        pass.set_bind_group(0, &self.group, &bindings::sim_params_offsets(offset));
         pass.set_pipeline(&self.advect);
         let (x, y) = groups(fp.capacity);
         pass.dispatch_workgroups(x, y, 1);

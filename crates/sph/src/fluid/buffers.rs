@@ -6,9 +6,9 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::bindings::{self, storage};
-use crate::gpu_types::{GpuCollider, MAX_NEIGHBOURS, SimParams};
+use crate::gpu_types::{GpuCollider, MAX_NEIGHBOURS};
 use crate::solver_stats::HEAD_BYTES;
-use crate::validate::{BUFFER_BINDINGS, COLLIDERS_BINDING, STEER_BINDING};
+use crate::validate::{BUFFER_BINDINGS, COLLIDERS_BINDING};
 use crate::{DerivedParams, MAX_COLLIDERS, MAX_SUBSTEPS, Particle};
 
 /// Bytes between the sub-steps' uniform blocks (the dynamic-offset
@@ -129,18 +129,14 @@ impl Buffers {
     /// at binding 0 (dynamic offset), then the storage buffers in the order
     /// of `shaders/sph/common.wgsl`.
     pub fn bind(&self, device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::BindGroup) {
-        let params_size = size_of::<SimParams>() as u64;
-        let mut entries = vec![bindings::uniform(
-            0,
-            wgpu::ShaderStages::COMPUTE,
-            true,
-            params_size,
-        )];
-        entries.extend((1..=BUFFER_BINDINGS).map(|b| match b {
-            COLLIDERS_BINDING => colliders_entry(),
-            b => storage(b, false),
-        }));
-        entries.push(bindings::steer(STEER_BINDING, params_size));
+        let [params, steer] = bindings::sim_params_entries();
+        let entries: Vec<_> = std::iter::once(params)
+            .chain((1..=BUFFER_BINDINGS).map(|b| match b {
+                COLLIDERS_BINDING => colliders_entry(),
+                b => storage(b, false),
+            }))
+            .chain(std::iter::once(steer))
+            .collect();
         let layout = bindings::layout(device, "sph", &entries);
         let storage_buffers = [
             &self.positions,
@@ -160,10 +156,20 @@ impl Buffers {
             &self.solver,
         ];
         debug_assert_eq!(storage_buffers.len(), BUFFER_BINDINGS as usize);
-        let resources = std::iter::once(bindings::slot(&self.params, params_size))
-            .chain(storage_buffers.iter().map(|b| b.as_entire_binding()))
-            .chain(std::iter::once(bindings::slot(&self.params, params_size)));
-        let group = bindings::group(device, "sph", &layout, resources);
+        let mut resources: Vec<_> = bindings::sim_params_resources(&self.params).into();
+        resources.extend(
+            (1..)
+                .zip(storage_buffers)
+                .map(|(binding, b)| wgpu::BindGroupEntry {
+                    binding,
+                    resource: b.as_entire_binding(),
+                }),
+        );
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sph"),
+            layout: &layout,
+            entries: &resources,
+        });
         (layout, group)
     }
 }

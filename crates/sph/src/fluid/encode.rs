@@ -3,8 +3,8 @@
 
 use super::Fluid;
 use super::buffers::WG;
-use crate::Stage;
 use crate::dfsph::Dfsph;
+use crate::{Stage, bindings};
 
 /// The dispatch limit per dimension: longer dispatches wrap into y.
 const MAX_GROUPS_X: u32 = 65535;
@@ -49,7 +49,7 @@ impl Fluid {
             timestamp_writes: self.timestamps(timed, stage),
         });
         pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &self.bind_group, &[offset, offset]);
+        pass.set_bind_group(0, &self.bind_group, &bindings::sim_params_offsets(offset));
         pass.dispatch_workgroups(x, y, 1);
     }
 
@@ -103,7 +103,7 @@ impl Fluid {
             label: Some(stage.label()),
             timestamp_writes: self.timestamps(timed, stage),
         });
-        pass.set_bind_group(0, &self.bind_group, &[offset, offset]);
+        pass.set_bind_group(0, &self.bind_group, &bindings::sim_params_offsets(offset));
         pass.set_bind_group(1, &d.ctl_group, &[]);
         pass.set_pipeline(&dp.warm_start[solve]);
         pass.dispatch_workgroups(x, y, 1);
