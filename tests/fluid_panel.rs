@@ -1,6 +1,6 @@
 //! The panel's sliders at their extremes, for both solvers: the fluid
-//! stays sane and below Ritter's front speed; the energy bound is kept as
-//! ignored tests until the solvers meet it (see `docs/physics.md`).
+//! stays sane, below Ritter's front speed, and gains no energy beyond the
+//! potential energy it releases (long tier).
 
 mod common;
 
@@ -23,31 +23,35 @@ fn panel_extremes_keep_the_fluid_stable() {
     panel_extremes(onde_sph::Solver::Dfsph, false);
 }
 
-/// The corners' energy: kinetic energy at most what it was plus the
-/// potential energy released. Ignored: both solvers fail it today
-/// (measured 2026-12-15 on the dam break, 1 200 particles, first corner
-/// k = 5000, η = 0, one sub-step a frame, 40 frames): DFSPH 0 -> 271 J of
-/// kinetic energy with 214 J released (+27 %); WCSPH 0 -> 303 J while the
-/// potential energy rose 10 J (its wall sum over-counts density at the
-/// container's edges, and k = 5000 turns that into a jolt). Run with
-/// `cargo test --test fluid_panel -- --ignored known_limit` once fixed; see
-/// `docs/physics.md`, Known limits.
+/// The corners' energy, for both solvers: the kinetic and (WCSPH) elastic
+/// energy at the end of each corner is at most what it was at the start
+/// plus the potential energy released. Both failed this until the level's
+/// lattice was relaxed before the first frame ([`onde_sph::Fluid::relax`]):
+/// measured 2026-12-15 on the dam break, 1 200 particles, first corner
+/// k = 5000, η = 0, one sub-step a frame, 40 frames, DFSPH reached 271 J of
+/// kinetic energy with 214 J released, 115 J of it in the first three
+/// sub-steps from the lattice's 4-7 % over ρ0 at the walls; relaxed, 244 J
+/// with 278 J released (2026-12-16).
 #[test]
-#[ignore = "known limit: the energy bound fails at the corners (docs/physics.md)"]
-fn known_limit_panel_extremes_conserve_energy_dfsph() {
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
+fn panel_corners_conserve_energy_dfsph() {
     panel_extremes(onde_sph::Solver::Dfsph, true);
 }
 
 #[test]
-#[ignore = "known limit: the energy bound fails at the corners (docs/physics.md)"]
-fn known_limit_panel_extremes_conserve_energy_wcsph() {
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
+fn panel_corners_conserve_energy_wcsph() {
     panel_extremes(onde_sph::Solver::Wcsph, true);
 }
 
 fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     let g = gpu();
     let level = load_level(onde_engine::resolve_level("dam_break").unwrap()).unwrap();
-    let scene = Scene::from_level(&level);
+    // one scene for the whole run, as the game keeps it: the bodies write
+    // their poses into it, and each frame's colliders sweep from the last
+    // pose to the new one (a fresh copy each frame swept the ball from its
+    // starting place every frame, a paddle through the water)
+    let scene = std::cell::RefCell::new(Scene::from_level(&level));
     let controls = Controls {
         size: SizeOptions {
             particles: Some(1200),
@@ -55,7 +59,7 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
         ..Controls::default()
     };
     let mut hook = SphHook::new(controls);
-    hook.on_level_loaded(&g.device, &g.queue, &level, &scene)
+    hook.on_level_loaded(&g.device, &g.queue, &level, &scene.borrow())
         .unwrap();
     let base = onde_sph::FluidParams {
         solver,
@@ -89,16 +93,27 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
         ),
     ];
     let interaction = InteractionState::default();
-    let run = |hook: &mut SphHook, n: u32| {
-        for _ in 0..n {
-            let mut enc = g.device.create_command_encoder(&Default::default());
-            hook.step(&mut enc, &mut scene.clone(), 1.0 / 30.0, &interaction);
-            g.queue.submit([enc.finish()]);
-        }
-        let ps = hook.fluid().unwrap().read_particles().unwrap();
-        assert_sane(&level, &ps);
-        ps.len()
-    };
+    // n frames of 1/30 s, and on until `seconds` are simulated (a corner
+    // of one sub-step a frame simulates less than its frames); `each` sees
+    // the particles after every frame when the energy is checked
+    let run_for =
+        |hook: &mut SphHook, n: u32, seconds: f64, each: &mut dyn FnMut(&[ParticleState])| {
+            let start = hook.fluid().unwrap().time();
+            let mut frames = 0;
+            while frames < n || (hook.fluid().unwrap().time() - start < seconds && frames < 5000) {
+                let mut enc = g.device.create_command_encoder(&Default::default());
+                hook.step(&mut enc, &mut scene.borrow_mut(), 1.0 / 30.0, &interaction);
+                g.queue.submit([enc.finish()]);
+                frames += 1;
+                if check_energy {
+                    each(&hook.fluid().unwrap().read_particles().unwrap());
+                }
+            }
+            let ps = hook.fluid().unwrap().read_particles().unwrap();
+            assert_sane(&level, &ps);
+            ps.len()
+        };
+    let run = |hook: &mut SphHook, n: u32| run_for(hook, n, 0.0, &mut |_| {});
     let mass = hook.fluid().unwrap().derived().mass;
     let height = level.container.max.y - level.container.min.y;
     for (k, eta, substeps, gy) in corners {
@@ -115,23 +130,53 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
         // is at most the kinetic energy before plus the potential energy
         // released, under this corner's gravity (5 % for the time
         // discretisation's work error)
+        // WCSPH's p = k (ρ − ρ0)⁺ stores m k (ln(ρ/ρ0) + ρ0/ρ − 1) in a
+        // compressed particle (∫ p/ρ² dρ), which the pressure gives back as
+        // motion; DFSPH keeps ρ at ρ0 and stores none
+        let rho0 = p.rest_density as f64;
+        let elastic = |rho: f64| match solver {
+            onde_sph::Solver::Wcsph if rho > rho0 => {
+                k as f64 * ((rho / rho0).ln() + rho0 / rho - 1.0)
+            }
+            _ => 0.0,
+        };
         let energies = |ps: &[ParticleState]| {
             ps.iter().fold((0.0f64, 0.0f64), |(ke, pe), q| {
                 let m = mass as f64;
                 (
-                    ke + 0.5 * m * q.velocity.length_squared() as f64,
+                    ke + m * (0.5 * q.velocity.length_squared() as f64 + elastic(q.density as f64)),
                     pe - m * (p.gravity.dot(q.position)) as f64,
                 )
             })
         };
         let (ke0, pe0) = energies(&hook.fluid().unwrap().read_particles().unwrap());
-        run(&mut hook, 40);
+        // checked after every frame, so a jolt the fluid later dissipates
+        // is caught too (the lattice's walls, before relaxing, gave one in
+        // the first three sub-steps)
+        let mut worst = (f64::NEG_INFINITY, 0.0, 0.0);
+        let t0 = hook.fluid().unwrap().time();
+        run_for(&mut hook, 40, 1.0, &mut |ps| {
+            let (ke, pe) = energies(ps);
+            let released = pe0 - pe;
+            let allowed = ke0 + released.max(0.0) + 0.05 * (ke0 + released.abs()) + 1e-9;
+            if ke - allowed > worst.0 {
+                worst = (ke - allowed, ke, released);
+            }
+        });
+        let simulated = hook.fluid().unwrap().time() - t0;
+        assert!(simulated >= 1.0, "corner k {k}: {simulated} s simulated");
         let ps = hook.fluid().unwrap().read_particles().unwrap();
         let (ke1, pe1) = energies(&ps);
-        let released = pe0 - pe1;
+        eprintln!(
+            "{solver:?} corner k {k} η {eta} g {gy}: {ke0:.2} -> {ke1:.2} J, {:.2} J released in {simulated:.2} s; closest to the bound: {:.2} J under it",
+            pe0 - pe1,
+            -worst.0
+        );
         assert!(
-            !check_energy || ke1 <= ke0 + released.max(0.0) + 0.05 * (ke0 + released.abs()) + 1e-9,
-            "corner k {k} η {eta} g {gy}: kinetic energy {ke0:.4} -> {ke1:.4} J with {released:.4} J released"
+            !check_energy || worst.0 <= 0.0,
+            "{solver:?} corner k {k} η {eta} g {gy}: kinetic and elastic energy {ke0:.4} -> {:.4} J with {:.4} J released",
+            worst.1,
+            worst.2
         );
         // and no particle faster than the fastest surge water of the
         // container's depth can make: Ritter's dam-break front, 2 √(g H)

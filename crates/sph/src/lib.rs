@@ -31,7 +31,9 @@ mod validate;
 
 pub use bodies::{BodyForces, BodyImpulse};
 pub use error::FluidError;
-pub use fluid::{DebugState, Fluid, StepReport};
+pub use fluid::{
+    DebugState, Fluid, RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, StepReport, WCSPH_COAST,
+};
 pub use foam::{DiffuseKind, DiffuseParticle, FoamSettings};
 pub use params::{
     Aabb, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS, Solver, substeps,

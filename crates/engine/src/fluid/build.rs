@@ -66,7 +66,9 @@ pub fn level_fluid(
     (params, best.1)
 }
 
-/// A fluid for the level on `device`, colliders set.
+/// A fluid for the level on `device`, colliders set, its starting
+/// lattice relaxed to ρ0 ([`Fluid::relax`]) so the first frame starts from
+/// rest, not with a jolt from the lattice's walls.
 pub fn build_fluid(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -77,5 +79,6 @@ pub fn build_fluid(
     let (params, particles) = level_fluid(level, scene, size);
     let mut fluid = Fluid::new(device, queue, params, &particles)?;
     fluid.set_colliders(&scene.colliders())?;
+    fluid.relax();
     Ok(fluid)
 }

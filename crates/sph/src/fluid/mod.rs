@@ -5,6 +5,7 @@
 mod buffers;
 mod debug;
 mod encode;
+mod relax;
 
 use glam::Vec3;
 
@@ -29,6 +30,8 @@ use crate::{
 pub(crate) use buffers::colliders_entry;
 use buffers::{Buffers, SLOT, vec4s};
 pub use debug::DebugState;
+pub(crate) use relax::relax_schedule;
+pub use relax::{RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, WCSPH_COAST};
 
 /// What one [`Fluid::step`] did.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]

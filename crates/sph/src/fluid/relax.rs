@@ -1,0 +1,117 @@
+//! The starting lattice relaxed before the first frame: a lattice block
+//! against a wall reads up to 7 % over ρ0 there (its first layer against
+//! the continuum share beyond the wall, more at edges and corners), and the
+//! first sub-step would turn that into a jolt of kinetic energy.
+
+use glam::Vec3;
+
+use super::Fluid;
+use crate::gpu_types::{GpuCollider, SimParams};
+use crate::validate::num_bodies;
+use crate::{Collider, FluidParams, Solver};
+
+/// Sub-steps [`Fluid::relax`] takes: DFSPH's projection, velocities
+/// cleared after each, and WCSPH's descent, velocities cleared every
+/// [`WCSPH_COAST`] sub-steps. Measured on `tests/relax.rs`'s block (no
+/// gravity, 10 frames after): DFSPH's fastest particle 2.4 m/s as built,
+/// 0.031 m/s after 8 sub-steps, 0.0093 after 16, 0.00085 after 32.
+pub const RELAX_SUBSTEPS_DFSPH: u32 = 32;
+/// WCSPH's: 1.8 m/s as built; 1.0 after 64 sub-steps each cleared, 0.16
+/// after 64 coasting 16, 0.0045 after 128 coasting 16.
+pub const RELAX_SUBSTEPS_WCSPH: u32 = 128;
+/// WCSPH's relaxation lets the particles coast this many sub-steps before
+/// it clears their velocities (kinetic damping): a descent that clears them
+/// every sub-step moves a particle by a dt² a step, too little to relieve a
+/// wall's layer in a hundred. Coasting 24 overshoots: the block grew past
+/// rest (top layer 0.3 s higher, mean density 1 % lower than coasting 16).
+pub const WCSPH_COAST: u32 = 16;
+
+/// The relaxation's sub-steps and how many of them coast between clears.
+pub(crate) fn relax_schedule(solver: Solver) -> (u32, u32) {
+    match solver {
+        Solver::Dfsph => (RELAX_SUBSTEPS_DFSPH, 1),
+        Solver::Wcsph => (RELAX_SUBSTEPS_WCSPH, WCSPH_COAST),
+    }
+}
+
+impl Fluid {
+    /// Moves the particles, at rest, to where they read ρ0: sub-steps of
+    /// the running solver with no gravity, viscosity or pointer, the
+    /// velocities and warm-start pressures cleared after each (WCSPH: every
+    /// [`WCSPH_COAST`]), so only the position change remains
+    /// ([`relax_schedule`]). The external forces are
+    /// cleared: set them again after. DFSPH's density
+    /// solve is a projection onto ρ ≤ ρ0; WCSPH's pressure force with
+    /// the velocities dropped is a descent on its elastic energy. Free
+    /// surfaces (ρ < ρ0) do not move. The time stays at zero, and the next
+    /// `step` starts from rest. Call it after `set_colliders`, so water
+    /// beside a collider relaxes too.
+    pub fn relax(&mut self) {
+        let (count, coast) = relax_schedule(self.params.solver);
+        if count == 0 || self.n == 0 {
+            return;
+        }
+        let calm = FluidParams {
+            gravity: Vec3::ZERO,
+            viscosity: 0.0,
+            ..self.params
+        };
+        // the colliders as they stand, not moving
+        let still: Vec<GpuCollider> = self
+            .colliders
+            .iter()
+            .map(|c| {
+                GpuCollider::from(&Collider {
+                    prev_center: c.center,
+                    velocity: Vec3::ZERO,
+                    angular_velocity: Vec3::ZERO,
+                    ..*c
+                })
+            })
+            .collect();
+        if !still.is_empty() {
+            self.queue
+                .write_buffer(&self.buffers.colliders, 0, bytemuck::cast_slice(&still));
+        }
+        let dt = self.derived.max_dt;
+        let mut sp = SimParams::new(
+            &calm,
+            &self.derived,
+            self.n,
+            self.colliders.len() as u32,
+            num_bodies(&self.colliders) as u32,
+            None,
+        );
+        sp.dt = dt;
+        sp.max_speed = self.derived.speed_cap(dt);
+        sp.substep_alpha = 1.0;
+        // as many iterations as the level allows: the first solve starts
+        // from up to 7 % compression, not a frame's drift
+        sp.max_iterations = self.params.max_iterations;
+        sp.max_iterations_density = self.params.max_iterations;
+        self.queue
+            .write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&sp));
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("sph::relax"),
+            });
+        encoder.clear_buffer(&self.buffers.ext_forces, 0, None);
+        for s in 0..count {
+            match &self.dfsph {
+                Some(d) => self.encode_dfsph_substep(&mut encoder, d, 0, false),
+                None => self.encode_substep(&mut encoder, 0, false),
+            }
+            if (s + 1) % coast == 0 || s + 1 == count {
+                encoder.clear_buffer(&self.buffers.velocities, 0, None);
+                if self.dfsph.is_some() {
+                    encoder.clear_buffer(&self.buffers.warm, 0, None);
+                }
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+        // every sub-step read slot 0; the next frame's go after it
+        self.slot_cursor = 1;
+        self.last_offset = 0;
+    }
+}
