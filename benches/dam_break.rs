@@ -6,7 +6,8 @@
 //!
 //! `cargo bench --bench dam_break`; `ONDE_BENCH_SECONDS` (default 0.25) sets
 //! the simulated time, `ONDE_BENCH_CELLS` (default "14,22") the sizes,
-//! `ONDE_BENCH_CPU=0` skips the CPU twin.
+//! `ONDE_BENCH_CPU=0` skips the CPU twin. The lattice is relaxed first, as
+//! a level's is (`Fluid::relax`), outside the timing.
 
 use std::time::Instant;
 
@@ -28,7 +29,8 @@ struct Row {
 
 impl Row {
     /// One frame's particles and solver statistics; the first frame's
-    /// densities are the input lattice's and are not sampled.
+    /// densities are those its first sub-step started from and are not
+    /// sampled.
     fn frame(&mut self, ps: &[ParticleState], stats: Option<SolverStats>) {
         self.frames += 1;
         if self.frames > 1 {
@@ -58,6 +60,10 @@ impl Row {
 fn gpu_run(params: FluidParams, particles: &[onde_sph::Particle], seconds: f64) -> Row {
     let gpu = onde_sph::device::headless().expect("an adapter");
     let mut fluid = Fluid::new(&gpu.device, &gpu.queue, params, particles).unwrap();
+    // as a level starts: the lattice relaxed first, not timed (salva3d's
+    // set-up is not timed either)
+    fluid.relax();
+    fluid.read_particles().unwrap();
     let mut row = Row::default();
     let start = Instant::now();
     while fluid.time() < seconds {
@@ -76,6 +82,7 @@ fn gpu_run(params: FluidParams, particles: &[onde_sph::Particle], seconds: f64) 
 
 fn cpu_run(params: FluidParams, particles: &[onde_sph::Particle], seconds: f64) -> Row {
     let mut fluid = CpuFluid::new(params, particles).unwrap();
+    fluid.relax();
     let mut row = Row::default();
     let start = Instant::now();
     while fluid.time() < seconds {
