@@ -31,10 +31,13 @@ fn vs_main(
         return out;
     }
     let kind = u32(velocity.w);
-    let size = fv.radius * select(0.2, 0.3, kind == 1u);
+    // foam rides the surface in patches: sprites wide enough to overlap
+    // into a soft sheet; spray and bubbles stay small (at 0.2-0.3 of the
+    // splat radius with near-opaque cores every one read as a hailstone)
+    let size = fv.radius * select(select(0.35, 0.7, kind == 1u), 0.3, kind == 2u);
     let center = (fv.view * vec4<f32>(position.xyz, 1.0)).xyz;
     out.clip = fv.proj * vec4<f32>(center + vec3<f32>(out.uv * size, 0.0), 1.0);
-    let strength = select(select(0.45, 0.7, kind == 1u), 0.25, kind == 2u);
+    let strength = select(select(0.35, 0.4, kind == 1u), 0.18, kind == 2u);
     out.alpha = strength * clamp(position.w / 0.5, 0.0, 1.0);
     return out;
 }
@@ -45,7 +48,8 @@ fn fs_main(in: SpriteOut) -> @location(0) vec4<f32> {
     if d2 > 1.0 {
         discard;
     }
-    let a = in.alpha * (1.0 - smoothstep(0.3, 1.0, d2));
+    // a Gaussian footprint, 5 % at the rim: no hard edge
+    let a = in.alpha * exp(-3.0 * d2);
     let ambient = camera.sun_color.w;
     let lit = ambient + (1.0 - ambient) * 0.85;
     // premultiplied alpha
