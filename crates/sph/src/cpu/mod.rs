@@ -177,45 +177,20 @@ impl CpuFluid {
         count
     }
 
-    /// [`crate::Fluid::relax`]'s twin: `iterations` sub-steps with no
-    /// gravity, viscosity or pointer, the external forces cleared (as the
-    /// GPU's are), velocities and warm starts cleared on the same schedule.
+    /// [`crate::Fluid::relax`]'s twin: the same sub-steps from the same
+    /// parameters, the external forces cleared (as the GPU's are), the
+    /// velocities and warm starts cleared on the same schedule.
     pub fn relax(&mut self) {
         let (count, coast) = crate::fluid::relax_schedule(self.params.solver);
         if count == 0 || self.pos.is_empty() {
             return;
         }
-        let calm = FluidParams {
-            gravity: Vec3::ZERO,
-            viscosity: 0.0,
-            ..self.params
-        };
-        let still: Vec<GpuCollider> = self
-            .colliders
-            .iter()
-            .map(|c| {
-                GpuCollider::from(&Collider {
-                    prev_center: c.center,
-                    velocity: Vec3::ZERO,
-                    angular_velocity: Vec3::ZERO,
-                    ..*c
-                })
-            })
-            .collect();
-        let dt = self.derived.max_dt;
-        let mut sp = SimParams::new(
-            &calm,
+        let (sp, still) = crate::fluid::relax_setup(
+            &self.params,
             &self.derived,
             self.pos.len() as u32,
-            still.len() as u32,
-            crate::validate::num_bodies(&self.colliders) as u32,
-            None,
+            &self.colliders,
         );
-        sp.dt = dt;
-        sp.max_speed = self.derived.speed_cap(dt);
-        sp.substep_alpha = 1.0;
-        sp.max_iterations = self.params.max_iterations;
-        sp.max_iterations_density = self.params.max_iterations;
         self.ext.fill(Vec3::ZERO);
         for s in 0..count {
             match self.params.solver {

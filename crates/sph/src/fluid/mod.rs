@@ -30,8 +30,8 @@ use crate::{
 pub(crate) use buffers::colliders_entry;
 use buffers::{Buffers, SLOT, vec4s};
 pub use debug::DebugState;
-pub(crate) use relax::relax_schedule;
 pub use relax::{RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, WCSPH_COAST};
+pub(crate) use relax::{relax_schedule, relax_setup};
 
 /// What one [`Fluid::step`] did.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]

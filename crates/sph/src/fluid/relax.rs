@@ -8,7 +8,7 @@ use glam::Vec3;
 use super::Fluid;
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::validate::num_bodies;
-use crate::{Collider, FluidParams, Solver};
+use crate::{Collider, DerivedParams, FluidParams, Solver};
 
 /// Sub-steps [`Fluid::relax`] takes: DFSPH's projection, velocities
 /// cleared after each, and WCSPH's descent, velocities cleared every
@@ -34,61 +34,72 @@ pub(crate) fn relax_schedule(solver: Solver) -> (u32, u32) {
     }
 }
 
+/// What every relaxation sub-step reads, for the GPU and the twin alike:
+/// the parameters with no gravity or viscosity and no pointer, at the
+/// longest sub-step the fluid allows, and the colliders held still where
+/// they stand.
+pub(crate) fn relax_setup(
+    params: &FluidParams,
+    derived: &DerivedParams,
+    n: u32,
+    colliders: &[Collider],
+) -> (SimParams, Vec<GpuCollider>) {
+    let calm = FluidParams {
+        gravity: Vec3::ZERO,
+        viscosity: 0.0,
+        ..*params
+    };
+    let still: Vec<GpuCollider> = colliders
+        .iter()
+        .map(|c| {
+            GpuCollider::from(&Collider {
+                prev_center: c.center,
+                velocity: Vec3::ZERO,
+                angular_velocity: Vec3::ZERO,
+                ..*c
+            })
+        })
+        .collect();
+    let dt = derived.max_dt;
+    let mut sp = SimParams::new(
+        &calm,
+        derived,
+        n,
+        colliders.len() as u32,
+        num_bodies(colliders) as u32,
+        None,
+    );
+    sp.dt = dt;
+    sp.max_speed = derived.speed_cap(dt);
+    sp.substep_alpha = 1.0;
+    // as many iterations as the level allows: the first solve starts from
+    // up to 7 % compression, not a frame's drift
+    sp.max_iterations = params.max_iterations;
+    sp.max_iterations_density = params.max_iterations;
+    (sp, still)
+}
+
 impl Fluid {
     /// Moves the particles, at rest, to where they read ρ0: sub-steps of
-    /// the running solver with no gravity, viscosity or pointer, the
-    /// velocities and warm-start pressures cleared after each (WCSPH: every
-    /// [`WCSPH_COAST`]), so only the position change remains
-    /// ([`relax_schedule`]). The external forces are
-    /// cleared: set them again after. DFSPH's density
-    /// solve is a projection onto ρ ≤ ρ0; WCSPH's pressure force with
-    /// the velocities dropped is a descent on its elastic energy. Free
-    /// surfaces (ρ < ρ0) do not move. The time stays at zero, and the next
-    /// `step` starts from rest. Call it after `set_colliders`, so water
-    /// beside a collider relaxes too.
+    /// the running solver with no gravity, viscosity or pointer
+    /// ([`relax_setup`]), the velocities and warm-start pressures cleared
+    /// after each (WCSPH: every [`WCSPH_COAST`]; [`relax_schedule`]), so
+    /// only the position change remains. DFSPH's density solve is then a
+    /// projection onto ρ ≤ ρ0, WCSPH's pressure force a damped descent on
+    /// its elastic energy; free surfaces (ρ < ρ0) do not move. The time
+    /// stays at zero and the next `step` starts from rest. The external
+    /// forces are cleared (set them again after). Call it after
+    /// `set_colliders`, so water beside a collider relaxes too.
     pub fn relax(&mut self) {
         let (count, coast) = relax_schedule(self.params.solver);
         if count == 0 || self.n == 0 {
             return;
         }
-        let calm = FluidParams {
-            gravity: Vec3::ZERO,
-            viscosity: 0.0,
-            ..self.params
-        };
-        // the colliders as they stand, not moving
-        let still: Vec<GpuCollider> = self
-            .colliders
-            .iter()
-            .map(|c| {
-                GpuCollider::from(&Collider {
-                    prev_center: c.center,
-                    velocity: Vec3::ZERO,
-                    angular_velocity: Vec3::ZERO,
-                    ..*c
-                })
-            })
-            .collect();
+        let (sp, still) = relax_setup(&self.params, &self.derived, self.n, &self.colliders);
         if !still.is_empty() {
             self.queue
                 .write_buffer(&self.buffers.colliders, 0, bytemuck::cast_slice(&still));
         }
-        let dt = self.derived.max_dt;
-        let mut sp = SimParams::new(
-            &calm,
-            &self.derived,
-            self.n,
-            self.colliders.len() as u32,
-            num_bodies(&self.colliders) as u32,
-            None,
-        );
-        sp.dt = dt;
-        sp.max_speed = self.derived.speed_cap(dt);
-        sp.substep_alpha = 1.0;
-        // as many iterations as the level allows: the first solve starts
-        // from up to 7 % compression, not a frame's drift
-        sp.max_iterations = self.params.max_iterations;
-        sp.max_iterations_density = self.params.max_iterations;
         self.queue
             .write_buffer(&self.buffers.params, 0, bytemuck::bytes_of(&sp));
         let mut encoder = self
