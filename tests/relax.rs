@@ -73,11 +73,12 @@ fn relax_matches_its_twin(solver: Solver) {
         largest > 0.01 * params.particle_spacing,
         "{solver:?}: the relaxation moved nothing ({largest} m)"
     );
-    // the two stop their Jacobi iterations on a mean summed in a different
-    // order, so they can part by an iteration (DFSPH measured 1.8 % of the
-    // largest move, WCSPH 2e-5)
+    // f32 sums in other orders only: measured 1.4e-5 (DFSPH) and 4e-5
+    // (WCSPH) of the largest move; the bound is 25 times that. (When the
+    // twin's solves could run 100 iterations where the GPU records 16, DFSPH
+    // parted by 1.8 %.)
     assert!(
-        off <= 0.05 * largest,
+        off <= 1e-3 * largest,
         "{solver:?}: the GPU's relaxed positions are {off} m off the twin's (largest move {largest} m)"
     );
     assert_eq!(fastest, 0.0, "{solver:?}: a relaxed particle moves");

@@ -6,6 +6,7 @@
 use glam::Vec3;
 
 use super::Fluid;
+use crate::dfsph::recorded_iterations;
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::validate::num_bodies;
 use crate::{Collider, DerivedParams, FluidParams, Solver};
@@ -72,10 +73,12 @@ pub(crate) fn relax_setup(
     sp.dt = dt;
     sp.max_speed = derived.speed_cap(dt);
     sp.substep_alpha = 1.0;
-    // as many iterations as the level allows: the first solve starts from
-    // up to 7 % compression, not a frame's drift
-    sp.max_iterations = params.max_iterations;
-    sp.max_iterations_density = params.max_iterations;
+    // the iterations the GPU records before any statistics came back
+    // (`Fluid::relax` runs before the first frame), so the twin stops where
+    // the GPU must
+    let [divergence, density] = recorded_iterations(None, params);
+    sp.max_iterations = divergence;
+    sp.max_iterations_density = density;
     (sp, still)
 }
 
