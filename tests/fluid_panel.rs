@@ -23,15 +23,16 @@ fn panel_extremes_keep_the_fluid_stable() {
     panel_extremes(onde_sph::Solver::Dfsph, false);
 }
 
-/// The corners' energy, for both solvers: the kinetic and (WCSPH) elastic
-/// energy at the end of each corner is at most what it was at the start
-/// plus the potential energy released. Both failed this until the level's
-/// lattice was relaxed before the first frame ([`onde_sph::Fluid::relax`]):
-/// measured 2026-12-15 on the dam break, 1 200 particles, first corner
-/// k = 5000, η = 0, one sub-step a frame, 40 frames, DFSPH reached 271 J of
-/// kinetic energy with 214 J released, 115 J of it in the first three
-/// sub-steps from the lattice's 4-7 % over ρ0 at the walls; relaxed, 244 J
-/// with 278 J released (2026-12-16).
+/// The corners' energy, for both solvers: after every frame of each
+/// corner (at least a simulated second), the kinetic and (WCSPH) elastic
+/// energy is at most what it was at the corner's start plus the potential
+/// energy released. Both failed this until the level's lattice was relaxed
+/// before the first frame ([`onde_sph::Fluid::relax`]): measured 2026-12-15
+/// on the dam break, 1 200 particles, first corner k = 5000, η = 0, one
+/// sub-step a frame, 40 frames, DFSPH reached 271 J of kinetic energy with
+/// 214 J released, 115 J of it in the first three sub-steps from the
+/// lattice's 4-7 % over ρ0 at the walls. And until the test kept one scene
+/// (below): 558 J against 283 J released at the last corner.
 #[test]
 #[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn panel_corners_conserve_energy_dfsph() {
@@ -43,6 +44,9 @@ fn panel_corners_conserve_energy_dfsph() {
 fn panel_corners_conserve_energy_wcsph() {
     panel_extremes(onde_sph::Solver::Wcsph, true);
 }
+
+/// What a run calls with the particles after every frame.
+type PerFrame<'a> = dyn FnMut(&[ParticleState]) + 'a;
 
 fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     let g = gpu();
@@ -95,25 +99,24 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     let interaction = InteractionState::default();
     // n frames of 1/30 s, and on until `seconds` are simulated (a corner
     // of one sub-step a frame simulates less than its frames); `each` sees
-    // the particles after every frame when the energy is checked
-    let run_for =
-        |hook: &mut SphHook, n: u32, seconds: f64, each: &mut dyn FnMut(&[ParticleState])| {
-            let start = hook.fluid().unwrap().time();
-            let mut frames = 0;
-            while frames < n || (hook.fluid().unwrap().time() - start < seconds && frames < 5000) {
-                let mut enc = g.device.create_command_encoder(&Default::default());
-                hook.step(&mut enc, &mut scene.borrow_mut(), 1.0 / 30.0, &interaction);
-                g.queue.submit([enc.finish()]);
-                frames += 1;
-                if check_energy {
-                    each(&hook.fluid().unwrap().read_particles().unwrap());
-                }
+    // the particles after every frame, if given
+    let run_for = |hook: &mut SphHook, n: u32, seconds: f64, mut each: Option<&mut PerFrame>| {
+        let start = hook.fluid().unwrap().time();
+        let mut frames = 0;
+        while frames < n || (hook.fluid().unwrap().time() - start < seconds && frames < 5000) {
+            let mut enc = g.device.create_command_encoder(&Default::default());
+            hook.step(&mut enc, &mut scene.borrow_mut(), 1.0 / 30.0, &interaction);
+            g.queue.submit([enc.finish()]);
+            frames += 1;
+            if let Some(each) = each.as_mut() {
+                each(&hook.fluid().unwrap().read_particles().unwrap());
             }
-            let ps = hook.fluid().unwrap().read_particles().unwrap();
-            assert_sane(&level, &ps);
-            ps.len()
-        };
-    let run = |hook: &mut SphHook, n: u32| run_for(hook, n, 0.0, &mut |_| {});
+        }
+        let ps = hook.fluid().unwrap().read_particles().unwrap();
+        assert_sane(&level, &ps);
+        ps.len()
+    };
+    let run = |hook: &mut SphHook, n: u32| run_for(hook, n, 0.0, None);
     let mass = hook.fluid().unwrap().derived().mass;
     let height = level.container.max.y - level.container.min.y;
     for (k, eta, substeps, gy) in corners {
@@ -155,14 +158,20 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
         // the first three sub-steps)
         let mut worst = (f64::NEG_INFINITY, 0.0, 0.0);
         let t0 = hook.fluid().unwrap().time();
-        run_for(&mut hook, 40, 1.0, &mut |ps| {
+        let mut track = |ps: &[ParticleState]| {
             let (ke, pe) = energies(ps);
             let released = pe0 - pe;
             let allowed = ke0 + released.max(0.0) + 0.05 * (ke0 + released.abs()) + 1e-9;
             if ke - allowed > worst.0 {
                 worst = (ke - allowed, ke, released);
             }
-        });
+        };
+        run_for(
+            &mut hook,
+            40,
+            1.0,
+            check_energy.then_some(&mut track as &mut PerFrame),
+        );
         let simulated = hook.fluid().unwrap().time() - t0;
         assert!(simulated >= 1.0, "corner k {k}: {simulated} s simulated");
         let ps = hook.fluid().unwrap().read_particles().unwrap();

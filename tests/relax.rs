@@ -8,14 +8,14 @@ use glam::{Quat, Vec3};
 use onde_sph::cpu::CpuFluid;
 use onde_sph::{Aabb, Collider, ColliderShape, Fluid, FluidParams, Particle, Solver};
 
-/// A block in a tank's corner over the tank's full depth (so it meets five
+/// With no gravity, a block in a tank's corner over the tank's full depth (so it meets five
 /// walls, their edges and corners), a tilted box standing in it.
-fn block(solver: Solver, gravity: Vec3) -> (FluidParams, Vec<Particle>, Vec<Collider>) {
+fn block(solver: Solver) -> (FluidParams, Vec<Particle>, Vec<Collider>) {
     let s = 0.03;
     let params = FluidParams {
         solver,
         particle_spacing: s,
-        gravity,
+        gravity: Vec3::ZERO,
         container: Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.5, 0.3)),
         ..FluidParams::default()
     };
@@ -36,7 +36,7 @@ fn block(solver: Solver, gravity: Vec3) -> (FluidParams, Vec<Particle>, Vec<Coll
 
 fn relaxed_on_the_gpu(solver: Solver, relax: bool) -> Fluid {
     let g = gpu();
-    let (params, particles, colliders) = block(solver, Vec3::ZERO);
+    let (params, particles, colliders) = block(solver);
     let mut fluid = Fluid::new(&g.device, &g.queue, params, &particles).unwrap();
     fluid.set_colliders(&colliders).unwrap();
     if relax {
@@ -47,7 +47,7 @@ fn relaxed_on_the_gpu(solver: Solver, relax: bool) -> Fluid {
 
 fn relax_matches_its_twin(solver: Solver) {
     let _serial = common::serial();
-    let (params, particles, colliders) = block(solver, Vec3::ZERO);
+    let (params, particles, colliders) = block(solver);
     let fluid = relaxed_on_the_gpu(solver, true);
     let gpu = fluid.read_particles().unwrap();
     let mut cpu = CpuFluid::new(params, &particles).unwrap();
@@ -135,7 +135,7 @@ fn starts_from_rest(solver: Solver) {
     // g H / c² (0.74 % at k = 400). WCSPH's relaxation coasts, so it can
     // overshoot and leave the bulk grown: measured 0.65 %, against 0.06 %
     // for DFSPH
-    let (params, ..) = block(solver, Vec3::ZERO);
+    let (params, ..) = block(solver);
     let d = params.derive().unwrap();
     let bound = match solver {
         Solver::Dfsph => 0.005,
