@@ -6,7 +6,10 @@
 //!
 //! `cargo bench --bench dam_break`; `ONDE_BENCH_SECONDS` (default 0.25) sets
 //! the simulated time, `ONDE_BENCH_CELLS` (default "14,22") the sizes,
-//! `ONDE_BENCH_CPU=0` skips the CPU twin. The lattice is relaxed first, as
+//! `ONDE_BENCH_CPU=0` skips the CPU twin,
+//! `ONDE_BENCH_SOLVERS=dfsph` picks the solvers, `ONDE_BENCH_CFL` sets
+//! DFSPH's λ. The GPU path's time per
+//! stage (timestamp queries, where the adapter has them) goes to stderr. The lattice is relaxed first, as
 //! a level's is (`Fluid::relax`), outside the timing.
 
 use std::time::Instant;
@@ -25,6 +28,9 @@ struct Row {
     iterations: [u64; 2],
     mean: f64,
     max: f64,
+    /// GPU time per stage (ms), summed over the timed sub-steps.
+    stages: Vec<f64>,
+    timed: u32,
 }
 
 impl Row {
@@ -74,9 +80,25 @@ fn gpu_run(params: FluidParams, particles: &[onde_sph::Particle], seconds: f64) 
         // waits for the frame (and maps its statistics)
         let ps = fluid.read_particles().unwrap();
         row.frame(&ps, fluid.solver_stats());
+        if let Some(t) = fluid.stage_timings() {
+            row.stages.resize(t.len(), 0.0);
+            for (sum, ms) in row.stages.iter_mut().zip(t) {
+                *sum += ms as f64;
+            }
+            row.timed += 1;
+        }
     }
     row.wall = start.elapsed().as_secs_f64();
     row.simulated = fluid.time();
+    if row.timed > 0 {
+        let per: Vec<String> = fluid
+            .stages()
+            .iter()
+            .zip(&row.stages)
+            .map(|(name, sum)| format!("{name} {:.2}", sum / row.timed as f64))
+            .collect();
+        eprintln!("  GPU ms per timed sub-step: {}", per.join(", "));
+    }
     row
 }
 
@@ -105,15 +127,30 @@ fn main() {
         .filter_map(|c| c.trim().parse().ok())
         .collect();
     let cpu = std::env::var("ONDE_BENCH_CPU").map_or(true, |v| v != "0");
+    // `ONDE_BENCH_SOLVERS=dfsph` runs one solver only
+    let solvers: Vec<Solver> = [Solver::Dfsph, Solver::Wcsph]
+        .into_iter()
+        .filter(|s| {
+            std::env::var("ONDE_BENCH_SOLVERS").map_or(true, |v| {
+                v.to_lowercase().contains(&format!("{s:?}").to_lowercase())
+            })
+        })
+        .collect();
     println!("salva3d dam break, {seconds} s simulated, frames of 1/60 s");
     println!(
         "| particles | solver | path | wall s / simulated s | sub-steps / frame | iterations / sub-step (div / density) | mean compression (worst frame) | max compression |"
     );
     println!("|---|---|---|---|---|---|---|---|");
     for c in cells {
-        for solver in [Solver::Dfsph, Solver::Wcsph] {
+        for &solver in &solvers {
             let (mut params, particles) = salva_dam_break(c);
             params.solver = solver;
+            if let Some(cfl) = std::env::var("ONDE_BENCH_CFL")
+                .ok()
+                .and_then(|v| v.parse().ok())
+            {
+                params.cfl = cfl;
+            }
             let name = format!("{solver:?}");
             gpu_run(params, &particles, seconds).print(particles.len(), &name, "GPU");
             if cpu {

@@ -166,14 +166,56 @@ fn resting_tank_is_incompressible_and_hydrostatic() {
         floor,
         expected * height
     );
-    // The target is 2 %; measured +4.2 % (BENCHMARKS.md), so the
-    // test holds the line at 8 % until the bias (the divergence solve's
-    // one-sided pressure adds ~5 % of the gradient) is removed.
+    // The target is 2 %; measured +4.3 % (BENCHMARKS.md). It is
+    // not the solves: +3.3 % with the divergence solve off, +3.8 % at a
+    // 25× tighter tolerance. The particles' own arrangement carries ~5 % of
+    // the weight (next check), so the fitted gradient leans; 8 % holds the line.
     assert!(
         (-slope - expected).abs() <= 0.08 * expected,
         "pressure gradient {} vs {expected}",
         -slope
     );
+    // What the solver must get right: the pressure force it applies, summed
+    // with the symmetric SPH gradient over the read-back pressures, holds
+    // the bulk up against gravity (measured 9.805 against 9.81 m/s²).
+    let now = fluid.read_particles().unwrap();
+    let lift = mean_pressure_lift(&now, &mean_p, &d, |q| {
+        q.y > reach && q.y < height - reach && q.x.min(q.z) > reach && q.x.max(q.z) < size.x - reach
+    });
+    eprintln!("tank: the bulk's mean pressure acceleration {lift:.4} m/s² up vs g 9.81");
+    assert!(
+        (lift - 9.81).abs() <= 0.02 * 9.81,
+        "pressure lift {lift} vs g"
+    );
+}
+
+/// Mean over the particles `inside` accepts of the vertical pressure
+/// acceleration −Σ_j m (p_i/ρ_i² + p_j/ρ_j²) ∂K_ij/∂y with the pressures
+/// `p`: the force the solver's pressure applies, recomputed on the CPU.
+fn mean_pressure_lift(
+    ps: &[ParticleState],
+    p: &[f32],
+    d: &onde_sph::DerivedParams,
+    inside: impl Fn(Vec3) -> bool,
+) -> f32 {
+    let (h, m) = (d.h, d.mass);
+    let mut sum = 0.0f64;
+    let mut count = 0;
+    for (i, a) in ps.iter().enumerate().filter(|(_, a)| inside(a.position)) {
+        let mut lift = 0.0f32;
+        for (j, b) in ps.iter().enumerate() {
+            let r_ij = a.position - b.position;
+            let r = r_ij.length();
+            if i == j || r >= 2.0 * h || r < 1e-9 * h {
+                continue;
+            }
+            let grad_y = onde_sph::kernel::dw(r, h) / r * r_ij.y;
+            lift -= m * (p[i] / (a.density * a.density) + p[j] / (b.density * b.density)) * grad_y;
+        }
+        sum += lift as f64;
+        count += 1;
+    }
+    (sum / count.max(1) as f64) as f32
 }
 
 #[test]
