@@ -166,10 +166,11 @@ fn resting_tank_is_incompressible_and_hydrostatic() {
         floor,
         expected * height
     );
-    // The target is 2 %; measured +4.3 % (BENCHMARKS.md). It is
-    // not the solves: +3.3 % with the divergence solve off, +3.8 % at a
-    // 25× tighter tolerance. The particles' own arrangement carries ~5 % of
-    // the weight (next check), so the fitted gradient leans; 8 % holds the line.
+    // The target is 2 %; measured +4.3 % (BENCHMARKS.md). Not the
+    // solves' tolerance (+3.8 % at a 25× tighter one): on the settled
+    // particles the symmetric SPH gradient turns this pressure into 4 %
+    // less lift than a continuum would (next check: the lift is right), so
+    // the pressure must lean that much steeper. 8 % holds the line.
     assert!(
         (-slope - expected).abs() <= 0.08 * expected,
         "pressure gradient {} vs {expected}",
