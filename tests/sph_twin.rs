@@ -330,7 +330,7 @@ fn density_is_right_in_cells_past_65535_workgroups() {
         ..common::wcsph::wcsph_defaults()
     };
     let h = base.particle_spacing * base.smoothing_ratio;
-    let size = 163.0 * 2.0 * h;
+    let size = 163.0 * 2.0 * h / onde_sph::CELL_REACH as f32;
     let params = FluidParams {
         container: onde_sph::Aabb::new(Vec3::ZERO, Vec3::splat(size)),
         ..base

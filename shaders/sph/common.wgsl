@@ -3,7 +3,7 @@
 
 struct SimParams {
     box_min: vec3<f32>,
-    cell_size: f32,         // 2h: one cell = kernel support, so 27 cells cover it
+    cell_size: f32,         // 2h / reach: a search covers reach cells each side
     box_max: vec3<f32>,
     h: f32,
     gravity: vec3<f32>,
@@ -94,22 +94,37 @@ fn cell_key(c: vec3<i32>) -> u32 {
     return u32(c.x) + d.x * (u32(c.y) + d.y * u32(c.z));
 }
 
-// The 27 cells around c as 9 runs of consecutive keys (x varies fastest), so
-// each run is one contiguous range of sorted slots.
+// How many cells each side of a particle's own a search covers: the support
+// 2h is that many cells (1 for cells of side 2h, 2 for side h). From
+// `steer`, since it ends the search loops.
+fn cell_reach() -> i32 {
+    return i32(round(2.0 * steer.h / steer.cell_size));
+}
+
+// Runs of cells a search walks: (2 reach + 1)^2.
+fn neighbour_rows() -> u32 {
+    let w = u32(2 * cell_reach() + 1);
+    return w * w;
+}
+
+// The cells around c as runs of consecutive keys (x varies fastest), so
+// each run (one row in y and z) is one contiguous range of sorted slots.
 struct Run {
     start: u32,
     end: u32,
 }
 
 fn neighbour_run(c: vec3<i32>, row: u32) -> Run {
-    let dims = vec3<i32>(params.grid_dims);
-    let y = c.y + i32(row % 3u) - 1;
-    let z = c.z + i32(row / 3u) - 1;
+    let dims = vec3<i32>(steer.grid_dims);
+    let reach = cell_reach();
+    let w = u32(2 * reach + 1);
+    let y = c.y + i32(row % w) - reach;
+    let z = c.z + i32(row / w) - reach;
     if y < 0 || y >= dims.y || z < 0 || z >= dims.z {
         return Run(0u, 0u);
     }
-    let x0 = max(c.x - 1, 0);
-    let x1 = min(c.x + 1, dims.x - 1);
+    let x0 = max(c.x - reach, 0);
+    let x1 = min(c.x + reach, dims.x - 1);
     return Run(cell_start[cell_key(vec3<i32>(x0, y, z))], cell_start[cell_key(vec3<i32>(x1, y, z)) + 1u]);
 }
 

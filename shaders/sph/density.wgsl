@@ -1,4 +1,4 @@
-// sph::density — rho_i = sum_j m K(r_ij, h) over the 27 cells around i (the
+// sph::density — rho_i = sum_j m K(r_ij, h) over the cells within 2h of i (the
 // particle itself included), plus the walls' share; p = k max(rho - rho0, 0).
 // Pressure is clamped at zero: a free surface lacks neighbours, and negative
 // pressure there would pull particles into clumps.
@@ -14,7 +14,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let support2 = 4.0 * h * h;
     let c = cell_of(p);
     var sum = 0.0;
-    for (var row = 0u; row < 9u; row++) {
+    let rows = neighbour_rows();
+    for (var row = 0u; row < rows; row++) {
         let run = neighbour_run(c, row);
         for (var j = run.start; j < run.end; j++) {
             let d = p - sorted_pos[j].xyz;

@@ -23,7 +23,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var count = 0u;
     var v_sum = vec3<f32>(0.0);
     var w_sum = 0.0;
-    for (var row = 0u; row < 9u; row++) {
+    let rows = neighbour_rows();
+    for (var row = 0u; row < rows; row++) {
         let run = neighbour_run(c, row);
         for (var j = run.start; j < run.end; j++) {
             let d = x - sorted_pos[j].xyz;

@@ -23,7 +23,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let support = 2.0 * params.h;
     let c = cell_of(x);
     var trapped = 0.0;
-    for (var row = 0u; row < 9u; row++) {
+    let rows = neighbour_rows();
+    for (var row = 0u; row < rows; row++) {
         let run = neighbour_run(c, row);
         for (var j = run.start; j < run.end; j++) {
             let xij = x - sorted_pos[j].xyz;

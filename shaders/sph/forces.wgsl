@@ -22,7 +22,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let c = cell_of(p);
     var f_pressure = vec3<f32>(0.0);
     var f_viscous = vec3<f32>(0.0);
-    for (var row = 0u; row < 9u; row++) {
+    let rows = neighbour_rows();
+    for (var row = 0u; row < rows; row++) {
         let run = neighbour_run(c, row);
         for (var j = run.start; j < run.end; j++) {
             let d = p - sorted_pos[j].xyz;

@@ -1,6 +1,6 @@
 // sph::neighbours — each sorted slot's neighbours within 2h (itself
 // excluded), in sorted order, read by every later DFSPH pass instead of the
-// 27 cells' ~216 candidates. At most params.max_neighbours are kept.
+// ~125 candidates of the cells within 2h. At most params.max_neighbours are kept.
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -13,7 +13,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let support2 = 4.0 * params.h * params.h;
     let c = cell_of(p);
     var count = 0u;
-    for (var row = 0u; row < 9u; row++) {
+    let rows = neighbour_rows();
+    for (var row = 0u; row < rows; row++) {
         let run = neighbour_run(c, row);
         for (var j = run.start; j < run.end; j++) {
             let d = p - sorted_pos[j].xyz;

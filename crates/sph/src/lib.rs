@@ -36,7 +36,8 @@ pub use fluid::{
 };
 pub use foam::{DiffuseKind, DiffuseParticle, FoamSettings};
 pub use params::{
-    Aabb, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS, Solver, substeps,
+    Aabb, CELL_REACH, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS, Solver,
+    substeps,
 };
 pub use particle::{Collider, ColliderShape, MAX_COLLIDERS, Particle, ParticleState, Pointer};
 pub use readback::read_buffer;

@@ -11,6 +11,14 @@ pub const MAX_ITERATIONS: u32 = 1000;
 /// Most grid cells: cell keys must sort in at most 24 bits (6 radix passes).
 pub const MAX_CELLS: u64 = 1 << 24;
 
+/// Grid cells per kernel support 2h: cells of side h, so a search walks
+/// 25 runs of 5 cells (~125 candidates) rather than 9 runs of 3 cells of
+/// side 2h (~216). Measured on salva's dam break at 8 232 particles
+/// (lavapipe, BENCHMARKS.md 2026-12-17): DFSPH's neighbour lists 24.4 →
+/// 18.7 ms a sub-step, WCSPH's density and forces 49.6 → 37.5 ms, the
+/// ranges pass (8× the cells) 0.4 → 1.8 ms.
+pub const CELL_REACH: u32 = 2;
+
 /// Axis-aligned box (m).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Aabb {
@@ -131,7 +139,7 @@ pub struct DerivedParams {
     pub solver: Solver,
     /// |g| (m/s²).
     pub gravity: f32,
-    /// Grid cell side, = kernel support 2h (m).
+    /// Grid cell side, 2h / [`CELL_REACH`] (m).
     pub cell_size: f32,
     pub grid_dims: UVec3,
 }
@@ -268,7 +276,7 @@ impl FluidParams {
                 allowed: "1 ..= 64",
             });
         }
-        let cells = grid_dims(&c, 2.0 * h).as_u64vec3();
+        let cells = grid_dims(&c, 2.0 * h / CELL_REACH as f32).as_u64vec3();
         let total = cells.x * cells.y * cells.z;
         if total > MAX_CELLS {
             return Err(FluidError::GridTooLarge {
@@ -310,8 +318,8 @@ impl FluidParams {
             cfl: self.cfl,
             solver: self.solver,
             gravity: g,
-            cell_size: 2.0 * h,
-            grid_dims: grid_dims(&self.container, 2.0 * h),
+            cell_size: 2.0 * h / CELL_REACH as f32,
+            grid_dims: grid_dims(&self.container, 2.0 * h / CELL_REACH as f32),
         })
     }
 }

@@ -1,5 +1,5 @@
 //! The twin of the grid passes: cell keys (`sph::hash`), the sort, cell
-//! ranges (`sph::ranges`) and the 27-cell neighbour walk.
+//! ranges (`sph::ranges`) and the neighbour walk over the cells within 2h.
 
 use glam::{IVec3, Vec3, Vec4};
 use rayon::prelude::*;
@@ -31,6 +31,12 @@ pub fn cell_of(sp: &SimParams, p: Vec3) -> IVec3 {
         sp.grid_dims[2] as i32,
     );
     c.clamp(IVec3::ZERO, dims - 1)
+}
+
+/// Cells each side of a particle's own that the support 2h reaches (the
+/// kernels' `cell_reach`).
+pub fn cell_reach(sp: &SimParams) -> i32 {
+    (2.0 * sp.h / sp.cell_size).round() as i32
 }
 
 pub fn cell_key(sp: &SimParams, c: IVec3) -> u32 {
@@ -68,20 +74,21 @@ pub struct Grid<'a> {
 }
 
 impl Grid<'_> {
-    /// Calls `f(j)` for every sorted slot in the 27 cells around `p`, in the
-    /// kernels' order: 9 runs of 3 consecutive cells (z, then y), each a
-    /// contiguous range of slots.
+    /// Calls `f(j)` for every sorted slot in the cells within 2h of `p`'s,
+    /// in the kernels' order: (2 reach + 1)² runs of 2 reach + 1
+    /// consecutive cells (z, then y), each a contiguous range of slots.
     pub fn for_neighbours(&self, p: Vec3, mut f: impl FnMut(usize)) {
         let c = cell_of(self.sp, p);
         let d = self.sp.grid_dims.map(|v| v as i32);
-        for dz in -1..=1 {
-            for dy in -1..=1 {
+        let reach = cell_reach(self.sp);
+        for dz in -reach..=reach {
+            for dy in -reach..=reach {
                 let (y, z) = (c.y + dy, c.z + dz);
                 if y < 0 || y >= d[1] || z < 0 || z >= d[2] {
                     continue;
                 }
-                let x0 = (c.x - 1).max(0);
-                let x1 = (c.x + 1).min(d[0] - 1);
+                let x0 = (c.x - reach).max(0);
+                let x1 = (c.x + reach).min(d[0] - 1);
                 let first = cell_key(self.sp, IVec3::new(x0, y, z)) as usize;
                 let last = cell_key(self.sp, IVec3::new(x1, y, z)) as usize;
                 (self.start[first]..self.start[last + 1]).for_each(|j| f(j as usize));
