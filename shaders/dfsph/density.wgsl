@@ -3,6 +3,18 @@
 // + sum_j |m grad K_ij|^2): how much rho_i answers a pressure of its own.
 // The walls rest, so they enter the first sum only.
 
+// Only a particle at or above rest density starts the density solve from
+// its old pressure (the divergence solve: one with enough neighbours). The
+// solves only ever add pressure, so without this a particle that has left
+// the bulk would keep pushing its neighbours away.
+fn warm_kappa(slot: u32, rho: f32, solve: u32) -> f32 {
+    let w = warm[order[slot]];
+    if solve == 1u {
+        return select(0.0, params.warm_density * w.y, rho >= params.rest_density);
+    }
+    return select(0.0, params.warm_divergence * w.x, rho >= FULL_FRACTION * params.rest_density);
+}
+
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = particle_index(gid, nwg);
@@ -29,5 +41,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let floor = 1e-6 * (params.rest_density / h) * (params.rest_density / h);
     let alpha = select(0.0, 1.0 / denom, denom > floor);
     sorted_state[i] = vec2<f32>(rho, 0.0);
-    sorted_solver[i] = vec4<f32>(alpha, 0.0, 0.0, 0.0);
+    // both solves' warm-start pressures, which dfsph::warm_start reads for
+    // every neighbour (one load instead of the old pressure, its slot's
+    // particle and the density); each solve then sums onto its own
+    sorted_solver[i] = vec4<f32>(alpha, 0.0, warm_kappa(i, rho, 0u), warm_kappa(i, rho, 1u));
 }

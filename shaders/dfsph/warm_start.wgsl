@@ -7,17 +7,10 @@ override SOLVER: u32 = 0u;
 
 @group(1) @binding(0) var<storage, read_write> args: array<u32>;
 
-// Only a particle at or above rest density starts from its old pressure
-// (for the divergence solve: one with enough neighbours). The solves only
-// ever add pressure, so without this a particle that has left the bulk
-// would keep pushing its neighbours away.
+// The share of its old pressure each slot starts from, set by
+// dfsph::density (which says which particles get one).
 fn warm_kappa(slot: u32) -> f32 {
-    let w = warm[order[slot]];
-    let rho = sorted_state[slot].x;
-    if SOLVER == 1u {
-        return select(0.0, params.warm_density * w.y, rho >= params.rest_density);
-    }
-    return select(0.0, params.warm_divergence * w.x, rho >= FULL_FRACTION * params.rest_density);
+    return sorted_solver[slot][2u + SOLVER];
 }
 
 @compute @workgroup_size(64)
@@ -47,6 +40,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         dv -= params.mass * (k_i + warm_kappa(j)) * grad_w(p - sorted_pos[j].xyz);
     }
     dv -= k_i * params.rest_density * wall_density_gradient(p);
+    // sorted_solver[i][2 + SOLVER] already holds k_i: the solve sums onto it
     sorted_vel[i] = vec4<f32>(v + params.dt * dv, 0.0);
-    sorted_solver[i][2u + SOLVER] = k_i;
 }
