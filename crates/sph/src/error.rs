@@ -24,7 +24,7 @@ pub enum FluidError {
     #[error("{count} external forces given for {expected} particles")]
     ForceCountMismatch { count: usize, expected: usize },
     #[error(
-        "the grid needs {cells} cells (container / (2 h)), more than the {max} allowed: enlarge the spacing or shrink the container"
+        "the grid needs {cells} cells (container / h), more than the {max} allowed: enlarge the spacing or shrink the container"
     )]
     GridTooLarge { cells: u64, max: u64 },
     #[error("the device lacks `{limit}`: needs {needed}, has {available}")]
