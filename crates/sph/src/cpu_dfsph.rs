@@ -173,13 +173,15 @@ impl Pass<'_> {
                 0.0
             }
         };
+        // once per slot, as dfsph::density sets them
+        let start: Vec<f32> = (0..self.len()).map(kappa).collect();
         if solve == 1 {
             vel.iter_mut()
                 .zip(accel)
                 .for_each(|(v, a)| *v += sp.dt * *a);
         }
-        self.push(vel, kappa);
-        (0..self.len()).map(kappa).collect()
+        self.push(vel, |j| start[j]);
+        start
     }
 
     /// The compression rate D ρ_i / Dt of the velocities `vel`.

@@ -276,7 +276,7 @@ impl FluidParams {
                 allowed: "1 ..= 64",
             });
         }
-        let cells = grid_dims(&c, 2.0 * h / CELL_REACH as f32).as_u64vec3();
+        let cells = grid_dims(&c, cell_side(h)).as_u64vec3();
         let total = cells.x * cells.y * cells.z;
         if total > MAX_CELLS {
             return Err(FluidError::GridTooLarge {
@@ -318,10 +318,16 @@ impl FluidParams {
             cfl: self.cfl,
             solver: self.solver,
             gravity: g,
-            cell_size: 2.0 * h / CELL_REACH as f32,
-            grid_dims: grid_dims(&self.container, 2.0 * h / CELL_REACH as f32),
+            cell_size: cell_side(h),
+            grid_dims: grid_dims(&self.container, cell_side(h)),
         })
     }
+}
+
+/// The grid's cell side for smoothing length `h`: the support 2h over
+/// [`CELL_REACH`].
+fn cell_side(h: f32) -> f32 {
+    2.0 * h / CELL_REACH as f32
 }
 
 fn grid_dims(container: &Aabb, cell: f32) -> UVec3 {
