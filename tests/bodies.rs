@@ -523,3 +523,69 @@ fn a_dragged_body_follows_the_spring_and_flies_on_when_let_go() {
         "let go, it keeps its speed and falls: {thrown} then {after}"
     );
 }
+
+/// The harbour's heavy crate (2 500 kg/m³, 0.2 m, at the harbour's spacing)
+/// sinks through 0.3 m of water onto the floor and must stay there. The
+/// particles caught between its bottom and the floor read more than ρ0 from
+/// the two walls and themselves alone, so no motion of the fluid can relieve
+/// them: the density solve raised their pressure to 2.4 MPa and threw the
+/// harbour's crate out of the water at 39 m/s (docs/physics.md, Floating
+/// bodies). Two bounds any landing obeys: it may bounce, but never faster
+/// than it landed, and the kinetic energy of the crate and the water never
+/// exceeds the potential energy the crate gave up on its way down.
+#[test]
+fn a_sinking_crate_lands_on_the_floor_and_stays() {
+    let _serial = serial();
+    let level = level(
+        "(name: \"landing\", container: (min: (0.0, 0.0, 0.0), max: (0.8, 0.6, 0.6)),
+          fluid: (particle_spacing: 0.05, viscosity: 0.5),
+          fluid_blocks: [(min: (0.0, 0.0, 0.0), max: (0.8, 0.3, 0.6))],
+          camera: (position: (0.4, 0.8, 1.6)),
+          entities: [
+            (name: \"crate\", mesh: Box(half_extents: (0.1, 0.1, 0.1)), position: (0.4, 0.4, 0.3),
+             rotation_deg: (0.0, -15.0, 0.0), body: Dynamic(density: 2500.0)),
+          ])",
+    );
+    let (mut fluid, mut world) = start(&level);
+    let m = fluid.derived().mass;
+    let start_y = world.states()[0].position.y;
+    let mut landed: Option<(f64, f32)> = None;
+    let (mut fastest, mut highest, mut energy_ratio) = (0.0f32, 0.0f32, 0.0f32);
+    while fluid.time() < 2.0 {
+        frame(&mut fluid, &mut world, 1.0 / 60.0);
+        let c = world.states()[0].clone();
+        assert!(c.position.is_finite(), "crate {c:?}");
+        let ps = fluid.read_particles().unwrap();
+        assert_sane(fluid.params(), &ps);
+        let kinetic = 0.5 * c.mass * c.velocity.length_squared()
+            + ps.iter()
+                .map(|p| 0.5 * m * p.velocity.length_squared())
+                .sum::<f32>();
+        let released = c.mass * 9.81 * (start_y - c.position.y).max(0.0);
+        match landed {
+            None if c.position.y < 0.1 + 0.5 * 0.05 => {
+                landed = Some((fluid.time(), c.velocity.length()))
+            }
+            None => {}
+            Some(_) => {
+                fastest = fastest.max(c.velocity.length());
+                highest = highest.max(c.position.y);
+                energy_ratio = energy_ratio.max(kinetic / released.max(1e-6));
+            }
+        }
+    }
+    let c = world.states()[0].clone();
+    let (t, speed) = landed.expect("the crate never reached the floor");
+    eprintln!(
+        "landing: at {t:.2} s at {speed:.2} m/s; after: fastest {fastest:.2} m/s, highest {highest:.3} m, kinetic energy at most {energy_ratio:.3} of the released; end {c:?}"
+    );
+    assert!(
+        fastest <= speed,
+        "the crate left the floor at {fastest} m/s, landing at {speed}"
+    );
+    assert!(highest < 0.1 + 0.05, "the crate rose to {highest} m");
+    assert!(
+        energy_ratio < 1.0,
+        "kinetic energy {energy_ratio} times what the crate released"
+    );
+}

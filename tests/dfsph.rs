@@ -8,7 +8,7 @@ use glam::Vec3;
 use onde_sph::cpu::CpuFluid;
 use onde_sph::export::Summary;
 use onde_sph::setup::{dam_break, fill_box};
-use onde_sph::{Aabb, Fluid, FluidParams, Particle, ParticleState};
+use onde_sph::{Aabb, Collider, ColliderShape, Fluid, FluidParams, Particle, ParticleState};
 
 fn new_fluid(params: FluidParams, particles: &[Particle]) -> Fluid {
     let g = gpu();
@@ -31,8 +31,76 @@ fn one_substep_matches_cpu_twin_pass_by_pass() {
         0.2 * params.particle_spacing,
         0.5,
     );
-    let mut gpu_fluid = new_fluid(params, &particles);
-    let mut cpu_fluid = CpuFluid::new(params, &particles).unwrap();
+    assert_substep_matches_twin(params, &particles, &[]);
+}
+
+/// A body a tenth of a spacing above a sparse layer of water on the floor,
+/// beside a block of water, sinking: the particles in the gap are squeezed
+/// between two solids facing each other and, with no neighbour within
+/// reach, their walls' pushes cancel, so `dfsph::density` bounds their α
+/// and raises their density target (docs/physics.md, Floating bodies). The
+/// pass-by-pass comparison then covers both.
+#[test]
+fn a_squeezing_body_matches_cpu_twin_pass_by_pass() {
+    let _serial = serial();
+    let s = 0.04;
+    let params = FluidParams {
+        particle_spacing: s,
+        container: Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.4, 0.4)),
+        ..FluidParams::default()
+    };
+    let half = Vec3::new(0.12, 0.05, 0.1);
+    let center = Vec3::new(0.2, 0.1 * s + half.y, 0.2);
+    let body = Collider {
+        velocity: Vec3::new(0.0, -1.0, 0.0),
+        prev_center: center + Vec3::new(0.0, 2e-3, 0.0),
+        coupled: true,
+        ..Collider::fixed(
+            ColliderShape::Box { half_extents: half },
+            center,
+            glam::Quat::from_rotation_z(0.01),
+        )
+    };
+    let mut particles = fill_box(
+        Aabb::new(Vec3::new(0.36, 0.0, 0.0), Vec3::new(0.6, 0.2, 0.4)),
+        s,
+    );
+    // under the body, 0.05 s off the floor, 1.5 s apart
+    for i in 0..4 {
+        for k in 0..3 {
+            let position = Vec3::new(
+                0.11 + 1.5 * s * i as f32,
+                0.05 * s,
+                0.14 + 1.5 * s * k as f32,
+            );
+            particles.push(Particle {
+                position,
+                velocity: Vec3::ZERO,
+            });
+        }
+    }
+    let sp = onde_sph::gpu_types::SimParams::new(&params, &params.derive().unwrap(), 0, 1, 1, None);
+    let gpu_body = [onde_sph::gpu_types::GpuCollider::from(&body)];
+    let squeezed = particles
+        .iter()
+        .filter(|p| onde_sph::cpu_dfsph::wall_squeeze(&sp, &gpu_body, p.position) > 0.9)
+        .count();
+    assert_eq!(squeezed, 12, "the scene misses its point");
+    assert_substep_matches_twin(params, &particles, &[body]);
+}
+
+/// One frame of one sub-step on the GPU and on the CPU twin, compared pass
+/// by pass: sorted order, neighbour lists, density, α, both solves'
+/// iterations and errors, pressures, accelerations and velocities.
+fn assert_substep_matches_twin(
+    params: FluidParams,
+    particles: &[Particle],
+    colliders: &[Collider],
+) {
+    let mut gpu_fluid = new_fluid(params, particles);
+    let mut cpu_fluid = CpuFluid::new(params, particles).unwrap();
+    gpu_fluid.set_colliders(colliders).unwrap();
+    cpu_fluid.set_colliders(colliders).unwrap();
     let dt = 2e-3;
     assert_eq!(gpu_fluid.substeps_for(dt), cpu_fluid.substeps_for(dt));
     frame(&mut gpu_fluid, dt);
@@ -343,4 +411,67 @@ fn momentum_is_conserved_without_gravity_and_walls() {
         drift <= 1e-4 * scale,
         "momentum drifted by {drift} (scale {scale})"
     );
+}
+
+/// `wall_squeeze` (the twin's, which the GPU matches above): 0 at a single
+/// wall, in an edge and in a corner of the container, where a particle can
+/// always leave; near 1 between the floor and a body's bottom face parallel
+/// to it, where the two pushes cancel; and 0 there when the solid above is
+/// static, which no pressure can throw.
+#[test]
+fn squeeze_is_only_between_a_body_and_a_facing_solid() {
+    let params = FluidParams {
+        particle_spacing: 0.04,
+        container: Aabb::new(Vec3::ZERO, Vec3::new(0.6, 0.4, 0.4)),
+        ..FluidParams::default()
+    };
+    let d = params.derive().unwrap();
+    let h = d.h;
+    let plate = |coupled: bool| Collider {
+        coupled,
+        ..Collider::fixed(
+            ColliderShape::Box {
+                half_extents: Vec3::new(0.1, 0.05, 0.1),
+            },
+            Vec3::new(0.3, 0.4 * h + 0.05, 0.2),
+            glam::Quat::IDENTITY,
+        )
+    };
+    let squeeze = |colliders: &[Collider], p: Vec3| {
+        let bodies = colliders.iter().filter(|c| c.coupled).count() as u32;
+        let sp = onde_sph::gpu_types::SimParams::new(
+            &params,
+            &d,
+            0,
+            colliders.len() as u32,
+            bodies,
+            None,
+        );
+        let gpu: Vec<_> = colliders
+            .iter()
+            .map(onde_sph::gpu_types::GpuCollider::from)
+            .collect();
+        onde_sph::cpu_dfsph::wall_squeeze(&sp, &gpu, p)
+    };
+    let near = 0.2 * h;
+    for (what, p) in [
+        ("floor", Vec3::new(0.3, near, 0.2)),
+        ("edge", Vec3::new(near, near, 0.2)),
+        ("corner", Vec3::splat(near)),
+        ("bulk", Vec3::new(0.3, 0.2, 0.2)),
+    ] {
+        assert_eq!(squeeze(&[], p), 0.0, "{what}");
+        // with the body beside them (1.25 h from the floor point, past 2h
+        // from the others): still 0
+        assert_eq!(
+            squeeze(&[plate(true)], p + Vec3::new(0.0, 0.0, 0.15)),
+            0.0,
+            "{what}, a body beside"
+        );
+    }
+    // under the plate, 0.2 h below its face and 0.2 h above the floor
+    let gap = Vec3::new(0.3, near, 0.2);
+    let with_body = squeeze(&[plate(true)], gap);
+    assert!(with_body > 0.5, "between the floor and a body: {with_body}");
+    assert_eq!(squeeze(&[plate(false)], gap), 0.0, "under a static plate");
 }

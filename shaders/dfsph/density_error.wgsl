@@ -1,8 +1,10 @@
 // dfsph::density_error — the density the current velocities would lead to,
 // rho*_i = rho_i + dt D rho_i / Dt, the pressure kappa_i = alpha_i (rho* -
-// rho0)^+ / dt^2 that would bring it back to rho0, and the mean compression
-// (rho* - rho0)^+ / rho0, summed per workgroup for dfsph::solver_check.
-// Only compression is corrected, so the solve never pulls.
+// target)^+ / dt^2 that would bring it back to its target, and the mean
+// compression (rho* - target)^+ / rho0, summed per workgroup for
+// dfsph::solver_check. The target (dfsph::density) is rho0, except for a
+// particle squeezed between solids, whose own share and the walls' exceed
+// it. Only compression is corrected, so the solve never pulls.
 
 @compute @workgroup_size(64)
 fn main(
@@ -15,7 +17,7 @@ fn main(
     var err = 0.0;
     if i < params.num_particles {
         let dt = params.dt;
-        let excess = max(sorted_state[i].x + dt * compression_rate(i) - params.rest_density, 0.0);
+        let excess = max(sorted_state[i].x + dt * compression_rate(i) - sorted_state[i].y, 0.0);
         sorted_solver[i].y = sorted_solver[i].x * excess / (dt * dt);
         err = excess / params.rest_density;
     }

@@ -34,6 +34,10 @@ struct SimParams {
     max_iterations_density: u32, // and the density solve this many
     wall_union: u32,        // 1: walls combine as a union (DFSPH), 0: as a sum (WCSPH)
     num_bodies: u32,        // the first num_bodies colliders are dynamic bodies
+    alpha_denom_floor: f32, // DFSPH: the least denominator of alpha (DerivedParams)
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 struct Collider {

@@ -56,6 +56,9 @@ pub struct SimParams {
     pub wall_union: u32,
     /// Coupled colliders (dynamic bodies), the first `num_bodies` of the list.
     pub num_bodies: u32,
+    /// DFSPH: [`DerivedParams::alpha_denom_floor`].
+    pub alpha_denom_floor: f32,
+    pub _pad: [u32; 3],
 }
 
 impl SimParams {
@@ -106,6 +109,8 @@ impl SimParams {
             max_iterations_density: p.max_iterations,
             wall_union: (p.solver == crate::Solver::Dfsph) as u32,
             num_bodies,
+            alpha_denom_floor: d.alpha_denom_floor,
+            _pad: [0; 3],
         }
     }
 }

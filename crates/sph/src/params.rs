@@ -142,6 +142,13 @@ pub struct DerivedParams {
     /// Grid cell side, 2h / [`CELL_REACH`] (m).
     pub cell_size: f32,
     pub grid_dims: UVec3,
+    /// DFSPH: the least denominator α_i = 1 / (…) may have, half of what a
+    /// particle inside resting fluid reads (m² Σ_j |∇K_ij|² on a lattice).
+    /// A particle squeezed between two solids reads far less (the walls'
+    /// gradients cancel), and its unbounded α let the density solve raise
+    /// its pressure to 2.4 MPa and throw a crate landing on the floor out of
+    /// the water at 39 m/s.
+    pub alpha_denom_floor: f32,
 }
 
 impl DerivedParams {
@@ -320,6 +327,7 @@ impl FluidParams {
             gravity: g,
             cell_size: cell_side(h),
             grid_dims: grid_dims(&self.container, cell_side(h)),
+            alpha_denom_floor: 0.5 * mass * mass * kernel::lattice_gradient_sq(s, h),
         })
     }
 }
