@@ -234,11 +234,12 @@ fn resting_tank_is_incompressible_and_hydrostatic() {
         floor,
         expected * height
     );
-    // The target is 2 %; measured +4.3 % (BENCHMARKS.md). Not the
-    // solves' tolerance (+3.8 % at a 25× tighter one): on the settled
-    // particles the symmetric SPH gradient turns this pressure into 4 %
-    // less lift than a continuum would (next check: the lift is right), so
-    // the pressure must lean that much steeper. 8 % holds the line.
+    // The target is 2 %; measured +4.3 % (BENCHMARKS.md, 2026-12-17
+    // second session). Not the solves' tolerance (+3.8 % at a 25× tighter
+    // one), nor the kernel gradient's consistency (1.000 here): the floor's
+    // first layers carry a boundary oscillation (2.2× hydrostatic, −11 %,
+    // +3 %), and the layers' mean pressure leans ±3 % about ρ0 g (H − y)
+    // while the force is right (next check). 8 % holds the line.
     assert!(
         (-slope - expected).abs() <= 0.08 * expected,
         "pressure gradient {} vs {expected}",
