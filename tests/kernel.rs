@@ -179,3 +179,28 @@ fn substeps_split_a_frame_and_the_cap_binds() {
         assert_eq!(substeps(bad, 0.005, 16), (0, 0.0), "dt = {bad}");
     }
 }
+
+#[test]
+fn lattice_gradient_sum_is_the_three_shells_at_h_equal_s() {
+    // at h = s the support 2h holds three shells of neighbours: 6 at r = s,
+    // 12 at √2 s and 8 at √3 s, where h⁴ dK/dr = -3q + 9q²/4 (q < 1) or
+    // -3(2 - q)²/4, over π
+    let slope = |q: f64| {
+        if q < 1.0 {
+            -3.0 * q + 2.25 * q * q
+        } else {
+            -0.75 * (2.0 - q).powi(2)
+        }
+    };
+    let shells: f64 = [(6.0, 1.0f64), (12.0, 2.0f64.sqrt()), (8.0, 3.0f64.sqrt())]
+        .iter()
+        .map(|&(n, q)| n * slope(q).powi(2))
+        .sum::<f64>()
+        / (PI * PI);
+    let h = H as f64;
+    let got = kernel::lattice_gradient_sq(H, H) as f64 * h.powi(8);
+    assert!(
+        (got - shells).abs() < 1e-5 * shells,
+        "{got} vs {shells} (0.4248)"
+    );
+}

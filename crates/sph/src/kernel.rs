@@ -85,32 +85,27 @@ pub fn wall_g(delta: f32) -> f32 {
 }
 
 /// Σ_j |∇K|² over an infinite cubic lattice of spacing `s` (the centre
-/// node excluded): what DFSPH's α denominator Σ_j |m ∇K_ij|² reads, per
+/// node adds nothing): what DFSPH's α denominator Σ_j |m ∇K_ij|² reads, per
 /// unit mass squared, for a particle inside resting fluid.
 pub fn lattice_gradient_sq(s: f32, h: f32) -> f32 {
-    let reach = (2.0 * h / s).ceil() as i32;
-    let mut sum = 0.0f64;
-    for z in -reach..=reach {
-        for y in -reach..=reach {
-            for x in -reach..=reach {
-                let r = s * ((x * x + y * y + z * z) as f32).sqrt();
-                sum += (dw(r, h) as f64).powi(2);
-            }
-        }
-    }
-    sum as f32
+    lattice_total(s, h, |r| (dw(r, h) as f64).powi(2))
 }
 
 /// Σ K over an infinite cubic lattice of spacing `s`, centred on a node:
 /// what a particle inside resting fluid sums to, per unit mass.
 pub fn lattice_sum(s: f32, h: f32) -> f32 {
+    lattice_total(s, h, |r| w(r, h) as f64)
+}
+
+/// Σ f(r) over the nodes of a cubic lattice of spacing `s` within the
+/// support 2h of its centre node (the centre included, at r = 0).
+fn lattice_total(s: f32, h: f32, f: impl Fn(f32) -> f64) -> f32 {
     let reach = (2.0 * h / s).ceil() as i32;
     let mut sum = 0.0f64;
     for z in -reach..=reach {
         for y in -reach..=reach {
             for x in -reach..=reach {
-                let r = s * ((x * x + y * y + z * z) as f32).sqrt();
-                sum += w(r, h) as f64;
+                sum += f(s * ((x * x + y * y + z * z) as f32).sqrt());
             }
         }
     }
