@@ -1,8 +1,10 @@
 // dfsph::density — rho_i (the particle, its neighbours and the walls' share)
 // and the DFSPH factor alpha_i = 1 / (|sum_j m grad K_ij + rho0 grad phi_i|^2
 // + sum_j |m grad K_ij|^2): how much rho_i answers a pressure of its own.
-// The walls rest, so they enter the first sum only. It also sets each
-// slot's warm-start kappa for both solves (dfsph::warm_start reads them).
+// The walls rest, so they enter the first sum only. It also sets the
+// density solve's target (rho0, more only for a particle squeezed against a
+// body) and each slot's warm-start kappa for both solves (dfsph::warm_start
+// reads them).
 
 // Only a particle at or above rest density starts the density solve from
 // its old pressure (the divergence solve: one with enough neighbours). The
