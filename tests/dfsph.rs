@@ -83,7 +83,7 @@ fn a_squeezing_body_matches_cpu_twin_pass_by_pass() {
     let gpu_body = [onde_sph::gpu_types::GpuCollider::from(&body)];
     let squeezed = particles
         .iter()
-        .filter(|p| onde_sph::cpu_dfsph::wall_squeeze(&sp, &gpu_body, p.position) > 0.9)
+        .filter(|p| onde_sph::cpu::wall_terms(&sp, &gpu_body, p.position).squeeze > 0.9)
         .count();
     assert_eq!(squeezed, 12, "the scene misses its point");
     assert_substep_matches_twin(params, &particles, &[body]);
@@ -414,7 +414,7 @@ fn momentum_is_conserved_without_gravity_and_walls() {
     );
 }
 
-/// `wall_squeeze` (the twin's, which the GPU matches above): 0 at a single
+/// The squeeze of `wall_terms` (the twin's, which the GPU matches above): 0 at a single
 /// wall, in an edge and in a corner of the container, where a particle can
 /// always leave; near 1 between the floor and a body's bottom face parallel
 /// to it, where the two pushes cancel; and 0 there when the solid above is
@@ -452,7 +452,7 @@ fn squeeze_is_only_between_a_body_and_a_facing_solid() {
             .iter()
             .map(onde_sph::gpu_types::GpuCollider::from)
             .collect();
-        onde_sph::cpu_dfsph::wall_squeeze(&sp, &gpu, p)
+        onde_sph::cpu::wall_terms(&sp, &gpu, p).squeeze
     };
     let near = 0.2 * h;
     for (what, p) in [

@@ -376,6 +376,13 @@ fn wall_sum_gradient(p: vec3<f32>) -> vec3<f32> {
 struct WallTerms {
     gradient: vec3<f32>,  // grad of the union (points into the walls)
     moving: f32,          // sum_k v_k . (share of the gradient from wall k)
+    fraction: f32,        // the union's volume fraction, 1 - prod_k (1 - phi_k)
+    // How squarely the solids face each other where a dynamic body is one of
+    // them, 0 ..= 1: 1 - 2 |sum g_k| / sum |g_k| over the walls' terms. A
+    // single wall, an edge (0.71) or a corner (0.58) read 0; two solids
+    // facing each other within 60 degrees read more, and 1 when their pushes
+    // cancel. Without a body it is 0 (dfsph::density says why).
+    squeeze: f32,
 }
 
 fn wall_terms(p: vec3<f32>) -> WallTerms {
@@ -385,7 +392,9 @@ fn wall_terms(p: vec3<f32>) -> WallTerms {
     let k = 2.0 / h;
     var empty = 1.0;
     var sum = vec3<f32>(0.0);
+    var size = 0.0;
     var moving = 0.0;
+    var body = false;
     for (var a = 0; a < 3; a++) {
         var n = vec3<f32>(0.0);
         n[a] = 1.0;
@@ -393,7 +402,10 @@ fn wall_terms(p: vec3<f32>) -> WallTerms {
         let phi_lo = wall_phi(lo[a]);
         let phi_hi = wall_phi(hi[a]);
         empty *= (1.0 - phi_lo) * (1.0 - phi_hi);
-        sum += (k * wall_g(hi[a]) / (1.0 - phi_hi) - k * wall_g(lo[a]) / (1.0 - phi_lo)) * n;
+        let g_lo = k * wall_g(lo[a]) / (1.0 - phi_lo);
+        let g_hi = k * wall_g(hi[a]) / (1.0 - phi_hi);
+        sum += (g_hi - g_lo) * n;
+        size += g_lo + g_hi;
     }
     let num_colliders = steer.num_colliders;
     for (var c = 0u; c < num_colliders; c++) {
@@ -405,11 +417,18 @@ fn wall_terms(p: vec3<f32>) -> WallTerms {
         let delta = s.dist / h;
         let phi = wall_phi(delta);
         empty *= 1.0 - phi;
-        let g = -k * wall_g(delta) / (1.0 - phi) * s.normal;
+        let size_c = k * wall_g(delta) / (1.0 - phi);
+        let g = -size_c * s.normal;
         sum += g;
+        size += size_c;
         moving += dot(collider_point_velocity(col, p), g);
+        body = body || (c < params.num_bodies && size_c > 0.0);
     }
-    return WallTerms(empty * sum, empty * moving);
+    var squeeze = 0.0;
+    if body && size > 0.0 {
+        squeeze = clamp(1.0 - 2.0 * length(sum) / size, 0.0, 1.0);
+    }
+    return WallTerms(empty * sum, empty * moving, 1.0 - empty, squeeze);
 }
 
 // Velocity after touching a solid with outward normal n moving at

@@ -5,10 +5,7 @@
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
-use crate::cpu::{
-    Grid, collider_surface, constrain, pointer_accel, v3, wall_density_fraction,
-    wall_density_gradient, wall_terms,
-};
+use crate::cpu::{Grid, constrain, pointer_accel, v3, wall_density_gradient, wall_terms};
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::kernel;
 
@@ -73,38 +70,10 @@ pub fn grad_w(sp: &SimParams, d: Vec3) -> Vec3 {
     kernel::dw(r, sp.h) / r * d
 }
 
-/// `wall_squeeze` in `shaders/dfsph/density.wgsl`: how squarely the solids
-/// around `p` face each other where a dynamic body is one of them,
-/// 1 − 2 |Σ g_k| / Σ |g_k| clamped to 0 ..= 1 (0 at one wall, an edge or a
-/// corner, or without a body; 1 where their pushes cancel).
-pub fn wall_squeeze(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
-    let lo = (p - v3(sp.box_min)) / sp.h;
-    let hi = (v3(sp.box_max) - p) / sp.h;
-    let g = |delta: f32| kernel::wall_g(delta) / (1.0 - kernel::wall_phi(delta));
-    let mut sum = Vec3::ZERO;
-    let mut size = 0.0;
-    for a in 0..3 {
-        let (g_lo, g_hi) = (g(lo[a]), g(hi[a]));
-        sum += (g_hi - g_lo) * Vec3::AXES[a];
-        size += g_lo + g_hi;
-    }
-    let mut body = false;
-    for (k, c) in colliders.iter().enumerate() {
-        let (dist, n) = collider_surface(sp, c, p);
-        let g = g(dist / sp.h);
-        sum -= g * n;
-        size += g;
-        body |= (k as u32) < sp.num_bodies && g > 0.0;
-    }
-    if !body || size <= 0.0 {
-        return 0.0;
-    }
-    (1.0 - 2.0 * sum.length() / size).clamp(0.0, 1.0)
-}
-
 /// `density_target` in `shaders/dfsph/density.wgsl`: ρ0, raised for a
-/// particle squeezed between solids that face each other towards what it
-/// and the walls alone (`walls`, their union's volume fraction) give.
+/// particle squeezed between solids that face each other
+/// ([`crate::cpu::WallTerms::squeeze`]) towards what it and the walls alone
+/// (`walls`, their union's volume fraction) give.
 pub fn density_target(sp: &SimParams, squeeze: f32, walls: f32) -> f32 {
     let alone = sp.mass * kernel::w(0.0, sp.h) + sp.rest_density * walls;
     sp.rest_density + squeeze * (alone - sp.rest_density).max(0.0)
@@ -112,8 +81,8 @@ pub fn density_target(sp: &SimParams, squeeze: f32, walls: f32) -> f32 {
 
 /// `wall_rate` in `shaders/dfsph/common.wgsl`.
 pub fn wall_rate(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) -> f32 {
-    let (gradient, moving) = wall_terms(sp, colliders, p);
-    sp.rest_density * (v.dot(gradient) - moving)
+    let t = wall_terms(sp, colliders, p);
+    sp.rest_density * (v.dot(t.gradient) - t.moving)
 }
 
 /// What every DFSPH pass reads: the sub-step's parameters, the sorted
@@ -152,18 +121,21 @@ impl Pass<'_> {
                     grad_sum += g;
                     grad_sq += g.dot(g);
                 });
-                let walls = wall_density_fraction(sp, self.colliders, p);
-                let rho = m * sum + sp.rest_density * walls;
-                grad_sum += sp.rest_density * wall_density_gradient(sp, self.colliders, p);
+                // the walls' share, gradient and squeeze in one pass
+                let walls = wall_terms(sp, self.colliders, p);
+                let rho = m * sum + sp.rest_density * walls.fraction;
+                grad_sum += sp.rest_density * walls.gradient;
                 let denom = grad_sum.dot(grad_sum) + grad_sq;
                 let floor = 1e-6 * (sp.rest_density / h) * (sp.rest_density / h);
-                let squeeze = wall_squeeze(sp, self.colliders, p);
                 let alpha = if denom > floor {
-                    1.0 / denom.max(squeeze * sp.alpha_denom_floor)
+                    1.0 / denom.max(walls.squeeze * sp.alpha_denom_floor)
                 } else {
                     0.0
                 };
-                ([rho, density_target(sp, squeeze, walls)], alpha)
+                (
+                    [rho, density_target(sp, walls.squeeze, walls.fraction)],
+                    alpha,
+                )
             })
             .unzip()
     }

@@ -67,7 +67,7 @@ pub fn wall_density_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3)
     if sp.wall_union == 0 {
         return wall_sum_gradient(sp, colliders, p);
     }
-    wall_terms(sp, colliders, p).0
+    wall_terms(sp, colliders, p).gradient
 }
 
 /// `wall_sum_fraction`: the seed's Σ φ_k.
@@ -100,30 +100,62 @@ pub fn wall_sum_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> 
     g
 }
 
-/// `wall_terms` in `shaders/sph/common.wgsl`: the union's gradient and its
-/// sum weighted by each wall's velocity, in one pass over the walls.
-pub fn wall_terms(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> (Vec3, f32) {
+/// `WallTerms` in `shaders/sph/common.wgsl`.
+#[derive(Clone, Copy, Debug)]
+pub struct WallTerms {
+    /// The union's gradient (points into the walls).
+    pub gradient: Vec3,
+    /// Σ_k v_k · (wall k's share of the gradient).
+    pub moving: f32,
+    /// The union's volume fraction 1 − Π_k (1 − φ_k).
+    pub fraction: f32,
+    /// How squarely the solids face each other where a dynamic body is one
+    /// of them: 1 − 2 |Σ g_k| / Σ |g_k| clamped to 0 ..= 1 (0 at one wall,
+    /// an edge or a corner, or without a body; 1 where their pushes cancel).
+    pub squeeze: f32,
+}
+
+/// `wall_terms` in `shaders/sph/common.wgsl`: the union's gradient, its sum
+/// weighted by each wall's velocity, its volume fraction and the squeeze,
+/// in one pass over the walls.
+pub fn wall_terms(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> WallTerms {
     let lo = (p - v3(sp.box_min)) / sp.h;
     let hi = (v3(sp.box_max) - p) / sp.h;
     let k = 2.0 / sp.h;
     let mut empty = 1.0;
     let mut sum = Vec3::ZERO;
+    let mut size = 0.0;
     let mut moving = 0.0;
+    let mut body = false;
     for a in 0..3 {
         let (phi_lo, phi_hi) = (kernel::wall_phi(lo[a]), kernel::wall_phi(hi[a]));
         empty *= (1.0 - phi_lo) * (1.0 - phi_hi);
-        sum += (k * kernel::wall_g(hi[a]) / (1.0 - phi_hi)
-            - k * kernel::wall_g(lo[a]) / (1.0 - phi_lo))
-            * Vec3::AXES[a];
+        let g_lo = k * kernel::wall_g(lo[a]) / (1.0 - phi_lo);
+        let g_hi = k * kernel::wall_g(hi[a]) / (1.0 - phi_hi);
+        sum += (g_hi - g_lo) * Vec3::AXES[a];
+        size += g_lo + g_hi;
     }
-    for c in colliders {
+    for (index, c) in colliders.iter().enumerate() {
         let (dist, n) = collider_surface(sp, c, p);
         let delta = dist / sp.h;
         let phi = kernel::wall_phi(delta);
         empty *= 1.0 - phi;
-        let g = -k * kernel::wall_g(delta) / (1.0 - phi) * n;
+        let size_c = k * kernel::wall_g(delta) / (1.0 - phi);
+        let g = -size_c * n;
         sum += g;
+        size += size_c;
         moving += collider_point_velocity(sp, c, p).dot(g);
+        body |= (index as u32) < sp.num_bodies && size_c > 0.0;
     }
-    (empty * sum, empty * moving)
+    let squeeze = if body && size > 0.0 {
+        (1.0 - 2.0 * sum.length() / size).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    WallTerms {
+        gradient: empty * sum,
+        moving: empty * moving,
+        fraction: 1.0 - empty,
+        squeeze,
+    }
 }
