@@ -232,17 +232,37 @@ fn too_many_particles_for_the_device() {
             max: 4096
         })
     );
-    // DFSPH's neighbour lists take 4 (1 + 64) bytes a particle
-    let (params, particles) = dam_break(600);
-    assert!(particles.len() > 4096 * 16 / 260);
+    // DFSPH's neighbour lists are a texture: the same 16 bytes a particle
+    // bound its buffers
     let err = Fluid::new(&device, &queue, params, &particles).err();
     assert_eq!(
         err,
         Some(FluidError::TooManyParticles {
             count: particles.len(),
-            max: 4096 * 16 / 260
+            max: 4096
         })
     );
+    // and it needs textures 8 192 texels wide for them (a device with
+    // smaller ones is named, WCSPH still runs on it)
+    let mut limits = g.adapter.limits();
+    limits.max_texture_dimension_2d = 4096;
+    let (device, queue) = pollster::block_on(g.adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("narrow"),
+        required_limits: limits,
+        ..Default::default()
+    }))
+    .unwrap();
+    let (params, particles) = dam_break(500);
+    let err = Fluid::new(&device, &queue, params, &particles).err();
+    assert_eq!(
+        err,
+        Some(FluidError::DeviceLimit {
+            limit: "max_texture_dimension_2d",
+            needed: 8192,
+            available: 4096
+        })
+    );
+    assert!(Fluid::new(&device, &queue, wcsph, &particles).is_ok());
 }
 
 #[test]

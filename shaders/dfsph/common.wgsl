@@ -26,18 +26,69 @@ struct Solver {
 }
 
 @group(0) @binding(12) var<storage, read_write> warm: array<vec4<f32>>;          // per particle: kappa divergence, kappa density
-// counts in [0, N); the k-th neighbour of slot i at N (1 + k) + i, so a
-// workgroup's reads of the k-th neighbours are contiguous
-@group(0) @binding(13) var<storage, read_write> neighbours: array<u32>;
-@group(0) @binding(14) var<storage, read_write> sorted_solver: array<vec4<f32>>; // alpha, this iteration's kappa, kappa sums (divergence, density)
-@group(0) @binding(15) var<storage, read_write> solver: Solver;
+@group(0) @binding(13) var<storage, read_write> sorted_solver: array<vec4<f32>>; // alpha, this iteration's kappa, kappa sums (divergence, density)
+@group(0) @binding(14) var<storage, read_write> solver: Solver;
+
+// What the neighbour loops read of other slots, mirrored into textures
+// (group 1, crates/sph/src/fluid/gather.rs): Mesa's llvmpipe turns every
+// storage-buffer load into a branchy loop over the SIMD lanes, but gathers
+// texels in SIMD, so a loop over the neighbours' positions reads them 3-5x
+// faster from a texture (BENCHMARKS.md, 2026-12-17 third session). The
+// buffers stay the state: a kernel reads its own slot from them and writes
+// both. Texel e of a texture holds entry e, row by row, GATHER_WIDTH a row.
+const GATHER_WIDTH: u32 = 8192u;
+const GATHER_SHIFT: u32 = 13u;
+// The lists: counts in [0, N); the k-th neighbour of slot i at N (1 + k) + i.
+@group(1) @binding(0) var nbr_tex: texture_2d<u32>;
+@group(1) @binding(1) var pos_tex: texture_2d<f32>;    // sorted_pos, copied after sph::reorder
+@group(1) @binding(2) var vel_tex: texture_2d<f32>;    // sorted_vel
+@group(1) @binding(3) var kappa_tex: texture_2d<f32>;  // sorted_solver.y: this iteration's kappa
+@group(1) @binding(4) var warm_tex: texture_2d<f32>;   // from dfsph::density: sorted_solver.zw, then rho
+// The same textures for the kernel that writes one; a pass binds the group
+// whose layout has the texture it writes here and the others above.
+@group(1) @binding(5) var nbr_out: texture_storage_2d<r32uint, write>;
+@group(1) @binding(6) var vel_out: texture_storage_2d<rgba32float, write>;
+@group(1) @binding(7) var kappa_out: texture_storage_2d<r32float, write>;
+@group(1) @binding(8) var warm_out: texture_storage_2d<rgba32float, write>;
+
+fn texel(e: u32) -> vec2<u32> {
+    return vec2<u32>(e & (GATHER_WIDTH - 1u), e >> GATHER_SHIFT);
+}
 
 fn neighbour_count(i: u32) -> u32 {
-    return neighbours[i];
+    return textureLoad(nbr_tex, texel(i), 0).x;
 }
 
 fn neighbour(i: u32, k: u32) -> u32 {
-    return neighbours[params.num_particles * (1u + k) + i];
+    return textureLoad(nbr_tex, texel(params.num_particles * (1u + k) + i), 0).x;
+}
+
+fn gather_pos(j: u32) -> vec3<f32> {
+    return textureLoad(pos_tex, texel(j), 0).xyz;
+}
+
+fn gather_vel(j: u32) -> vec3<f32> {
+    return textureLoad(vel_tex, texel(j), 0).xyz;
+}
+
+fn gather_kappa(j: u32) -> f32 {
+    return textureLoad(kappa_tex, texel(j), 0).x;
+}
+
+// Slot j's warm-start kappa of solve s (0 divergence, 1 density).
+fn gather_warm(j: u32, s: u32) -> f32 {
+    return textureLoad(warm_tex, texel(j), 0)[s];
+}
+
+// Slot j's density this sub-step (sorted_state[j].x).
+fn gather_density(j: u32) -> f32 {
+    return textureLoad(warm_tex, texel(j), 0).z;
+}
+
+// Slot i's new velocity, into its buffer slot and the mirror.
+fn store_vel(i: u32, v: vec3<f32>) {
+    sorted_vel[i] = vec4<f32>(v, 0.0);
+    textureStore(vel_out, texel(i), vec4<f32>(v, 0.0));
 }
 
 // Gradient of K(|d|) with respect to x_i, d = x_i - x_j (zero at d = 0).
@@ -79,7 +130,7 @@ fn compression_rate(i: u32) -> f32 {
     let count = neighbour_count(i);
     for (var k = 0u; k < count; k++) {
         let j = neighbour(i, k);
-        rate += params.mass * dot(v - sorted_vel[j].xyz, grad_w(p - sorted_pos[j].xyz));
+        rate += params.mass * dot(v - gather_vel(j), grad_w(p - gather_pos(j)));
     }
     return rate;
 }

@@ -45,7 +45,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var grad_sq = 0.0;
     let count = neighbour_count(i);
     for (var k = 0u; k < count; k++) {
-        let d = p - sorted_pos[neighbour(i, k)].xyz;
+        let d = p - gather_pos(neighbour(i, k));
         sum += kernel_w(length(d), h);
         let g = m * grad_w(d);
         grad_sum += g;
@@ -63,6 +63,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     sorted_state[i] = vec2<f32>(rho, density_target(walls.squeeze, walls.fraction));
     // both solves' warm-start pressures, which dfsph::warm_start reads for
     // every neighbour (one load instead of the old pressure, its slot's
-    // particle and the density); each solve then sums onto its own
-    sorted_solver[i] = vec4<f32>(alpha, 0.0, warm_kappa(i, rho, 0u), warm_kappa(i, rho, 1u));
+    // particle and the density), mirrored for the gathers; each solve then
+    // sums onto its own
+    let warm_start = vec2<f32>(warm_kappa(i, rho, 0u), warm_kappa(i, rho, 1u));
+    sorted_solver[i] = vec4<f32>(alpha, 0.0, warm_start);
+    textureStore(warm_out, texel(i), vec4<f32>(warm_start, rho, 0.0));
 }

@@ -18,7 +18,9 @@ fn main(
     if i < params.num_particles {
         let dt = params.dt;
         let excess = max(sorted_state[i].x + dt * compression_rate(i) - sorted_state[i].y, 0.0);
-        sorted_solver[i].y = sorted_solver[i].x * excess / (dt * dt);
+        let kappa = sorted_solver[i].x * excess / (dt * dt);
+        sorted_solver[i].y = kappa;
+        textureStore(kappa_out, texel(i), vec4<f32>(kappa));
         err = excess / params.rest_density;
     }
     store_error_sum(err, lid, wid, nwg);

@@ -17,7 +17,9 @@ fn main(
     if i < params.num_particles {
         let full = sorted_state[i].x >= FULL_FRACTION * params.rest_density;
         let rate = select(0.0, max(compression_rate(i), 0.0), full);
-        sorted_solver[i].y = sorted_solver[i].x * rate / params.dt;
+        let kappa = sorted_solver[i].x * rate / params.dt;
+        sorted_solver[i].y = kappa;
+        textureStore(kappa_out, texel(i), vec4<f32>(kappa));
         err = rate * params.dt / params.rest_density;
     }
     store_error_sum(err, lid, wid, nwg);

@@ -19,9 +19,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let count = neighbour_count(i);
     for (var k = 0u; k < count; k++) {
         let j = neighbour(i, k);
-        dv -= params.mass * (k_i + sorted_solver[j].y) * grad_w(p - sorted_pos[j].xyz);
+        dv -= params.mass * (k_i + gather_kappa(j)) * grad_w(p - gather_pos(j));
     }
     dv -= k_i * params.rest_density * wall_density_gradient(p);
-    sorted_vel[i] = vec4<f32>(sorted_vel[i].xyz + params.dt * dv, 0.0);
+    store_vel(i, sorted_vel[i].xyz + params.dt * dv);
     sorted_solver[i][2u + SOLVER] = s_i[2u + SOLVER] + k_i;
 }

@@ -7,7 +7,7 @@
 
 override SOLVER: u32 = 0u;
 
-@group(1) @binding(0) var<storage, read_write> args: array<u32>;
+@group(2) @binding(0) var<storage, read_write> args: array<u32>;
 
 var<workgroup> sums: array<vec2<f32>, 256>;
 

@@ -14,10 +14,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let count = neighbour_count(i);
     for (var k = 0u; k < count; k++) {
         let j = neighbour(i, k);
-        let d = p - sorted_pos[j].xyz;
+        let d = p - gather_pos(j);
         let r = length(d);
         if r > 0.0 {
-            f += (sorted_vel[j].xyz - v) / sorted_state[j].x * kernel_lap(r, params.h);
+            f += (gather_vel(j) - v) / gather_density(j) * kernel_lap(r, params.h);
         }
     }
     let rho_i = sorted_state[i].x;

@@ -5,13 +5,8 @@
 
 override SOLVER: u32 = 0u;
 
-@group(1) @binding(0) var<storage, read_write> args: array<u32>;
+@group(2) @binding(0) var<storage, read_write> args: array<u32>;
 
-// The share of its old pressure each slot starts from, set by
-// dfsph::density (which says which particles get one).
-fn warm_kappa(slot: u32) -> f32 {
-    return sorted_solver[slot][2u + SOLVER];
-}
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -32,14 +27,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if SOLVER == 1u {
         v += params.dt * sorted_accel[i].xyz;
     }
-    let k_i = warm_kappa(i);
+    // the share of its old pressure each slot starts from, set by
+    // dfsph::density (which says which particles get one)
+    let k_i = sorted_solver[i][2u + SOLVER];
     var dv = vec3<f32>(0.0);
     let count = neighbour_count(i);
     for (var k = 0u; k < count; k++) {
         let j = neighbour(i, k);
-        dv -= params.mass * (k_i + warm_kappa(j)) * grad_w(p - sorted_pos[j].xyz);
+        dv -= params.mass * (k_i + gather_warm(j, SOLVER)) * grad_w(p - gather_pos(j));
     }
     dv -= k_i * params.rest_density * wall_density_gradient(p);
     // sorted_solver[i][2 + SOLVER] already holds k_i: the solve sums onto it
-    sorted_vel[i] = vec4<f32>(v + params.dt * dv, 0.0);
+    store_vel(i, v + params.dt * dv);
 }

@@ -76,7 +76,7 @@ const MAX_COLLIDERS: u32 = 64u;
 // control flow into the kernel and, with no cache, compiles it again at every
 // bind (a dispatch 40-60 % slower, 6 MB a frame more; BENCHMARKS.md).
 // tests/uniform_branches.rs checks every shader for such a branch.
-@group(0) @binding(16) var<storage, read> steer: SimParams;
+@group(0) @binding(15) var<storage, read> steer: SimParams;
 
 const WG: u32 = 64u;
 const PI: f32 = 3.14159265358979;

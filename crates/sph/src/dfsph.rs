@@ -5,6 +5,8 @@
 //! [`crate::cpu_dfsph`].
 
 use crate::bindings;
+use crate::fluid::gather::{Gather, Writes};
+use crate::gpu_types::MAX_NEIGHBOURS;
 use crate::shaders::{self, compute_pipeline, compute_pipeline_with};
 use crate::solver_stats::{SolverStats, StatsReadback};
 use crate::{FluidParams, Particle};
@@ -22,27 +24,39 @@ pub(crate) struct DfsphPipelines {
 }
 
 impl DfsphPipelines {
-    /// `main` binds the particle group; `ctl` adds the indirect arguments.
+    /// `main` is the particle group's layout, `gather` the textures' (group
+    /// 1, one layout per texture a kernel writes), `ctl` the indirect
+    /// arguments' (group 2 of the passes that set them).
     pub fn new(
         device: &wgpu::Device,
-        main: &wgpu::PipelineLayout,
-        ctl: &wgpu::PipelineLayout,
+        main: &wgpu::BindGroupLayout,
+        gather: &Gather,
+        ctl: &wgpu::BindGroupLayout,
     ) -> Self {
-        let per_solve = |layout, kernel| {
-            [0.0, 1.0].map(|s| compute_pipeline_with(device, layout, kernel, &[("SOLVER", s)]))
+        let layout = |w: Writes, with_ctl: bool| {
+            let mut groups = vec![main, gather.layout(w)];
+            if with_ctl {
+                groups.push(ctl);
+            }
+            bindings::pipeline_layout(device, "dfsph", &groups)
+        };
+        let plain = |w, kernel| compute_pipeline(device, &layout(w, false), kernel);
+        let per_solve = |w, with_ctl, kernel| {
+            let l = layout(w, with_ctl);
+            [0.0, 1.0].map(|s| compute_pipeline_with(device, &l, kernel, &[("SOLVER", s)]))
         };
         Self {
-            neighbours: compute_pipeline(device, main, &shaders::NEIGHBOURS),
-            density: compute_pipeline(device, main, &shaders::DF_DENSITY),
-            warm_start: per_solve(ctl, &shaders::DF_WARM_START),
+            neighbours: plain(Writes::Neighbours, &shaders::NEIGHBOURS),
+            density: plain(Writes::Warm, &shaders::DF_DENSITY),
+            warm_start: per_solve(Writes::Velocity, true, &shaders::DF_WARM_START),
             error: [
-                compute_pipeline(device, main, &shaders::DF_DIVERGENCE_ERROR),
-                compute_pipeline(device, main, &shaders::DF_DENSITY_ERROR),
+                plain(Writes::Kappa, &shaders::DF_DIVERGENCE_ERROR),
+                plain(Writes::Kappa, &shaders::DF_DENSITY_ERROR),
             ],
-            check: per_solve(ctl, &shaders::DF_SOLVER_CHECK),
-            pressure_solve: per_solve(main, &shaders::DF_PRESSURE_SOLVE),
-            viscosity: compute_pipeline(device, main, &shaders::DF_VISCOSITY),
-            integrate: compute_pipeline(device, main, &shaders::DF_INTEGRATE),
+            check: per_solve(Writes::Nothing, true, &shaders::DF_SOLVER_CHECK),
+            pressure_solve: per_solve(Writes::Velocity, false, &shaders::DF_PRESSURE_SOLVE),
+            viscosity: plain(Writes::Nothing, &shaders::DF_VISCOSITY),
+            integrate: plain(Writes::Nothing, &shaders::DF_INTEGRATE),
         }
     }
 }
@@ -50,8 +64,10 @@ impl DfsphPipelines {
 /// The DFSPH path's pipelines, control bind group and statistics.
 pub(crate) struct Dfsph {
     pub pipelines: DfsphPipelines,
-    /// Group 1 of the control passes: the indirect dispatch arguments.
+    /// Group 2 of the control passes: the indirect dispatch arguments.
     pub ctl_group: wgpu::BindGroup,
+    /// Group 1 of every DFSPH kernel: the neighbour loops' textures.
+    pub gather: Gather,
     pub stats: StatsReadback,
     /// Largest speed the time step is chosen from: the last read-back one.
     pub v_max: f32,
@@ -60,12 +76,10 @@ pub(crate) struct Dfsph {
 }
 
 impl Dfsph {
-    /// `main` is the particle group's layout, `main_pipelines` the layout of
-    /// the passes that bind only it; `args` the indirect arguments.
+    /// `main` is the particle group's layout; `args` the indirect arguments.
     pub fn new(
         device: &wgpu::Device,
         main: &wgpu::BindGroupLayout,
-        main_pipelines: &wgpu::PipelineLayout,
         args: &wgpu::Buffer,
         params: &FluidParams,
         particles: &[Particle],
@@ -77,10 +91,11 @@ impl Dfsph {
             &ctl_layout,
             [args.as_entire_binding()],
         );
-        let ctl_pipelines = bindings::pipeline_layout(device, "dfsph::ctl", &[main, &ctl_layout]);
+        let gather = Gather::new(device, particles.len() as u32, MAX_NEIGHBOURS);
         Self {
-            pipelines: DfsphPipelines::new(device, main_pipelines, &ctl_pipelines),
+            pipelines: DfsphPipelines::new(device, main, &gather, &ctl_layout),
             ctl_group,
+            gather,
             stats: StatsReadback::new(device),
             v_max: particles
                 .iter()

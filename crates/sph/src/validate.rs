@@ -4,16 +4,17 @@
 
 use glam::Vec3;
 
+use crate::fluid::gather::{GATHER_WIDTH, max_rows};
 use crate::gpu_types::MAX_NEIGHBOURS;
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_COLLIDERS, Particle, Pointer, Solver,
     sort,
 };
 
-/// Buffers bound at 1..=15 by the sph and dfsph passes
+/// Buffers bound at 1..=14 by the sph and dfsph passes
 /// (`shaders/sph/common.wgsl`, `shaders/dfsph/common.wgsl`): storage but for
 /// the colliders, a uniform array.
-pub(crate) const BUFFER_BINDINGS: u32 = 15;
+pub(crate) const BUFFER_BINDINGS: u32 = 14;
 /// The colliders' binding: a uniform, which keeps the storage buffers of the
 /// solver's control passes (the buffers, `steer` and their own) at OpenGL's 16.
 pub(crate) const COLLIDERS_BINDING: u32 = 11;
@@ -121,17 +122,23 @@ pub fn max_particles(limits: &wgpu::Limits) -> usize {
 }
 
 /// The most particles this device can hold with `solver` (DFSPH's
-/// neighbour lists take 4 (1 + 64) bytes a particle).
+/// neighbour lists take 1 + 64 texels a particle in a texture
+/// `GATHER_WIDTH` wide).
 pub fn max_particles_for(limits: &wgpu::Limits, solver: Solver) -> usize {
-    let bytes = match solver {
-        Solver::Wcsph => 16,
-        Solver::Dfsph => 4 * (1 + MAX_NEIGHBOURS as u64),
-    };
     let per_buffer = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size)
-        / bytes;
-    (per_buffer as usize).min(sort::MAX_LEN as usize)
+        / 16;
+    let max = (per_buffer as usize).min(sort::MAX_LEN as usize);
+    match solver {
+        Solver::Wcsph => max,
+        // a device without textures that wide is refused by check_device
+        Solver::Dfsph if limits.max_texture_dimension_2d >= GATHER_WIDTH => {
+            let texels = GATHER_WIDTH as u64 * limits.max_texture_dimension_2d as u64;
+            max.min((texels / (1 + MAX_NEIGHBOURS as u64)) as usize)
+        }
+        Solver::Dfsph => max,
+    }
 }
 
 fn check_limit(limit: &'static str, needed: u64, available: u64) -> Result<(), FluidError> {
@@ -172,10 +179,21 @@ pub(crate) fn check_device(
         limits.max_storage_buffer_binding_size,
     )?;
     if params.solver == Solver::Dfsph {
+        // the gather textures (crates/sph/src/fluid/gather.rs)
         check_limit(
-            "max_storage_buffer_binding_size",
-            4 * count as u64 * (1 + MAX_NEIGHBOURS as u64),
-            limits.max_storage_buffer_binding_size,
+            "max_texture_dimension_2d",
+            GATHER_WIDTH.max(max_rows(count as u32, MAX_NEIGHBOURS)) as u64,
+            limits.max_texture_dimension_2d as u64,
+        )?;
+        check_limit(
+            "max_sampled_textures_per_shader_stage",
+            5,
+            limits.max_sampled_textures_per_shader_stage as u64,
+        )?;
+        check_limit(
+            "max_storage_textures_per_shader_stage",
+            1,
+            limits.max_storage_textures_per_shader_stage as u64,
         )?;
     }
     Ok(())

@@ -6,7 +6,7 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::bindings::{self, storage};
-use crate::gpu_types::{GpuCollider, MAX_NEIGHBOURS};
+use crate::gpu_types::GpuCollider;
 use crate::solver_stats::HEAD_BYTES;
 use crate::validate::{BUFFER_BINDINGS, COLLIDERS_BINDING};
 use crate::{DerivedParams, MAX_COLLIDERS, MAX_SUBSTEPS, Particle};
@@ -43,11 +43,11 @@ pub(crate) struct Buffers {
     pub sorted_accel: wgpu::Buffer,
     pub cell_start: wgpu::Buffer,
     pub colliders: wgpu::Buffer,
-    /// DFSPH (16-byte stand-ins for WCSPH): per-particle warm start, the
-    /// neighbour lists, per-slot solver state, the solver's control block
-    /// and its indirect dispatch arguments.
+    /// DFSPH (16-byte stand-ins for WCSPH): per-particle warm start,
+    /// per-slot solver state, the solver's control block and its indirect
+    /// dispatch arguments. The neighbour lists live in a texture
+    /// ([`super::gather`]).
     pub warm: wgpu::Buffer,
-    pub neighbours: wgpu::Buffer,
     pub sorted_solver: wgpu::Buffer,
     pub solver: wgpu::Buffer,
     pub args: wgpu::Buffer,
@@ -110,11 +110,6 @@ impl Buffers {
             cell_start: empty("sph::cell_start", 4 * (cells + 1), plain),
             colliders: bindings::uniform_buffer(device, "sph::colliders", COLLIDERS_BYTES),
             warm: empty("dfsph::warm", per_particle(16), plain),
-            neighbours: empty(
-                "dfsph::neighbours",
-                per_particle(4 * (1 + MAX_NEIGHBOURS as u64)),
-                plain,
-            ),
             sorted_solver: empty("dfsph::sorted_solver", per_particle(16), plain),
             solver: empty(
                 "dfsph::solver",
@@ -151,7 +146,6 @@ impl Buffers {
             &self.cell_start,
             &self.colliders,
             &self.warm,
-            &self.neighbours,
             &self.sorted_solver,
             &self.solver,
         ];

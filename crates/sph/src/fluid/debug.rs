@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use super::Fluid;
-use crate::gpu_types::GpuSolverHead;
+use crate::gpu_types::{GpuSolverHead, MAX_NEIGHBOURS};
 use crate::readback::read_buffer;
 use crate::solver_stats::HEAD_BYTES;
 use crate::{BodyForces, DiffuseParticle, FluidError, ParticleState};
@@ -61,7 +61,7 @@ impl Fluid {
             cell_start: self.read(&b.cell_start)?,
             sorted_state: self.read(&b.sorted_state)?,
             sorted_accel: self.read(&b.sorted_accel)?,
-            neighbours: self.read(&b.neighbours)?,
+            neighbours: self.read_lists()?,
             sorted_solver: self.read(&b.sorted_solver)?,
             sorted_pos: self.read(&b.sorted_pos)?,
             sorted_vel: self.read(&b.sorted_vel)?,
@@ -92,6 +92,25 @@ impl Fluid {
             .map(|(p, v)| DiffuseParticle::from_gpu(*p, *v))
             .collect();
         Ok(Some((slots, head[0])))
+    }
+
+    /// DFSPH's neighbour lists, from their texture (none for WCSPH).
+    fn read_lists(&self) -> Result<Vec<u32>, FluidError> {
+        let Some(d) = &self.dfsph else {
+            return Ok(Vec::new());
+        };
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("dfsph::lists readback"),
+            size: d.gather.lists_bytes(),
+            usage: wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        d.gather.copy_lists(&mut encoder, &buffer);
+        self.queue.submit([encoder.finish()]);
+        let mut lists: Vec<u32> = self.read(&buffer)?;
+        lists.truncate(self.n as usize * (1 + MAX_NEIGHBOURS as usize));
+        Ok(lists)
     }
 
     fn read<T: bytemuck::Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, FluidError> {

@@ -3,6 +3,7 @@
 
 use super::Fluid;
 use super::buffers::WG;
+use super::gather::Writes;
 use crate::dfsph::Dfsph;
 use crate::{Stage, bindings};
 
@@ -38,6 +39,19 @@ impl Fluid {
         offset: u32,
         timed: bool,
     ) {
+        self.pass_with(encoder, stage, pipeline, None, offset, timed);
+    }
+
+    /// A pass of one dispatch; `gather`: DFSPH's textures as group 1.
+    fn pass_with(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        stage: Stage,
+        pipeline: &wgpu::ComputePipeline,
+        gather: Option<&wgpu::BindGroup>,
+        offset: u32,
+        timed: bool,
+    ) {
         let threads = if stage.over_cells() {
             self.derived.num_cells() + 1
         } else {
@@ -50,6 +64,9 @@ impl Fluid {
         });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.bind_group, &bindings::sim_params_offsets(offset));
+        if let Some(group) = gather {
+            pass.set_bind_group(1, group, &[]);
+        }
         pass.dispatch_workgroups(x, y, 1);
     }
 
@@ -78,13 +95,48 @@ impl Fluid {
         timed: bool,
     ) {
         let dp = &d.pipelines;
+        let g = |w| Some(d.gather.group(w));
         self.encode_grid(encoder, offset, timed);
-        self.pass(encoder, Stage::Neighbours, &dp.neighbours, offset, timed);
-        self.pass(encoder, Stage::Density, &dp.density, offset, timed);
+        let b = &self.buffers;
+        d.gather
+            .publish(encoder, self.n, &b.sorted_pos, &b.sorted_vel);
+        let (neighbours, density) = (&dp.neighbours, &dp.density);
+        self.pass_with(
+            encoder,
+            Stage::Neighbours,
+            neighbours,
+            g(Writes::Neighbours),
+            offset,
+            timed,
+        );
+        self.pass_with(
+            encoder,
+            Stage::Density,
+            density,
+            g(Writes::Warm),
+            offset,
+            timed,
+        );
         self.encode_solve(encoder, d, 0, Stage::Divergence, offset, timed);
-        self.pass(encoder, Stage::Viscosity, &dp.viscosity, offset, timed);
+        let viscosity = &dp.viscosity;
+        self.pass_with(
+            encoder,
+            Stage::Viscosity,
+            viscosity,
+            g(Writes::Nothing),
+            offset,
+            timed,
+        );
         self.encode_solve(encoder, d, 1, Stage::Pressure, offset, timed);
-        self.pass(encoder, Stage::Integrate, &dp.integrate, offset, timed);
+        let integrate = &dp.integrate;
+        self.pass_with(
+            encoder,
+            Stage::Integrate,
+            integrate,
+            g(Writes::Nothing),
+            offset,
+            timed,
+        );
     }
 
     fn encode_solve(
@@ -103,17 +155,24 @@ impl Fluid {
             label: Some(stage.label()),
             timestamp_writes: self.timestamps(timed, stage),
         });
+        // group 2, the arguments, only in the layouts of the passes that
+        // set them: an indirect dispatch must not also bind them as storage
+        let gather = |w| d.gather.group(w);
         pass.set_bind_group(0, &self.bind_group, &bindings::sim_params_offsets(offset));
-        pass.set_bind_group(1, &d.ctl_group, &[]);
+        pass.set_bind_group(2, &d.ctl_group, &[]);
+        pass.set_bind_group(1, gather(Writes::Velocity), &[]);
         pass.set_pipeline(&dp.warm_start[solve]);
         pass.dispatch_workgroups(x, y, 1);
         let iterations = d.recorded[solve];
         for it in 0..=iterations {
+            pass.set_bind_group(1, gather(Writes::Kappa), &[]);
             pass.set_pipeline(&dp.error[solve]);
             pass.dispatch_workgroups_indirect(&self.buffers.args, args);
+            pass.set_bind_group(1, gather(Writes::Nothing), &[]);
             pass.set_pipeline(&dp.check[solve]);
             pass.dispatch_workgroups(1, 1, 1);
             if it < iterations {
+                pass.set_bind_group(1, gather(Writes::Velocity), &[]);
                 pass.set_pipeline(&dp.pressure_solve[solve]);
                 pass.dispatch_workgroups_indirect(&self.buffers.args, args);
             }

@@ -5,6 +5,7 @@
 mod buffers;
 mod debug;
 mod encode;
+pub(crate) mod gather;
 mod relax;
 
 use glam::Vec3;
@@ -101,16 +102,7 @@ impl Fluid {
             forces: pipe(&shaders::FORCES),
             integrate: pipe(&shaders::INTEGRATE),
         };
-        let dfsph = df.then(|| {
-            Dfsph::new(
-                device,
-                &layout,
-                &pipeline_layout,
-                &buffers.args,
-                &params,
-                particles,
-            )
-        });
+        let dfsph = df.then(|| Dfsph::new(device, &layout, &buffers.args, &params, particles));
         let bodies = BodyCoupling::new(
             device,
             params.solver,
