@@ -67,8 +67,8 @@ struct Collider {
 // cell_start[c] = first sorted slot whose key is >= c (num_cells + 1 entries),
 // so cells a..=b hold the slots cell_start[a] .. cell_start[b + 1].
 @group(0) @binding(10) var<storage, read_write> cell_start: array<u32>;
-// A uniform, not storage: the solver's control passes then bind 16 storage
-// buffers, OpenGL's limit. MAX_COLLIDERS matches crates/sph/src/particle.rs.
+// A uniform, not storage: the solver's control passes then bind 15 storage
+// buffers, within OpenGL's 16. MAX_COLLIDERS matches crates/sph/src/particle.rs.
 const MAX_COLLIDERS: u32 = 64u;
 @group(0) @binding(11) var<uniform> colliders: array<Collider, MAX_COLLIDERS>;
 // The same block bound again as read-only storage, read where a value ends a

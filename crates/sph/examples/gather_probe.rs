@@ -30,31 +30,36 @@ fn list_tex_at(e: u32) -> u32 { return textureLoad(list_tex, texel(e), 0).x; }
 @compute @workgroup_size(64) fn indices_buffer(@builtin(global_invocation_id) g: vec3<u32>) {
     let i = g.x; if i >= N { return; }
     var s = 0u;
-    for (var k = 0u; k < list_buf(i); k++) { s += list_buf(N * (1u + k) + i); }
+    let c = list_buf(i);
+    for (var k = 0u; k < c; k++) { s += list_buf(N * (1u + k) + i); }
     out[i] = vec4<f32>(f32(s));
 }
 @compute @workgroup_size(64) fn indices_texture(@builtin(global_invocation_id) g: vec3<u32>) {
     let i = g.x; if i >= N { return; }
     var s = 0u;
-    for (var k = 0u; k < list_tex_at(i); k++) { s += list_tex_at(N * (1u + k) + i); }
+    let c = list_tex_at(i);
+    for (var k = 0u; k < c; k++) { s += list_tex_at(N * (1u + k) + i); }
     out[i] = vec4<f32>(f32(s));
 }
 @compute @workgroup_size(64) fn positions_buffer(@builtin(global_invocation_id) g: vec3<u32>) {
     let i = g.x; if i >= N { return; }
     var s = vec3<f32>(0.0);
-    for (var k = 0u; k < list_buf(i); k++) { s += pos[list_buf(N * (1u + k) + i)].xyz; }
+    let c = list_buf(i);
+    for (var k = 0u; k < c; k++) { s += pos[list_buf(N * (1u + k) + i)].xyz; }
     out[i] = vec4<f32>(s, 0.0);
 }
 @compute @workgroup_size(64) fn positions_uniform(@builtin(global_invocation_id) g: vec3<u32>) {
     let i = g.x; if i >= N { return; }
     var s = vec3<f32>(0.0);
-    for (var k = 0u; k < list_buf(i); k++) { s += pos_ubo[list_buf(N * (1u + k) + i) % 4096u].xyz; }
+    let c = list_buf(i);
+    for (var k = 0u; k < c; k++) { s += pos_ubo[list_buf(N * (1u + k) + i) % 4096u].xyz; }
     out[i] = vec4<f32>(s, 0.0);
 }
 @compute @workgroup_size(64) fn positions_texture(@builtin(global_invocation_id) g: vec3<u32>) {
     let i = g.x; if i >= N { return; }
     var s = vec3<f32>(0.0);
-    for (var k = 0u; k < list_buf(i); k++) {
+    let c = list_buf(i);
+    for (var k = 0u; k < c; k++) {
         s += textureLoad(pos_tex, texel(list_buf(N * (1u + k) + i)), 0).xyz;
     }
     out[i] = vec4<f32>(s, 0.0);
@@ -62,7 +67,8 @@ fn list_tex_at(e: u32) -> u32 { return textureLoad(list_tex, texel(e), 0).x; }
 @compute @workgroup_size(64) fn all_texture(@builtin(global_invocation_id) g: vec3<u32>) {
     let i = g.x; if i >= N { return; }
     var s = vec3<f32>(0.0);
-    for (var k = 0u; k < list_tex_at(i); k++) {
+    let c = list_tex_at(i);
+    for (var k = 0u; k < c; k++) {
         s += textureLoad(pos_tex, texel(list_tex_at(N * (1u + k) + i)), 0).xyz;
     }
     out[i] = vec4<f32>(s, 0.0);

@@ -16,7 +16,8 @@ use crate::{
 /// the colliders, a uniform array.
 pub(crate) const BUFFER_BINDINGS: u32 = 14;
 /// The colliders' binding: a uniform, which keeps the storage buffers of the
-/// solver's control passes (the buffers, `steer` and their own) at OpenGL's 16.
+/// solver's control passes (the buffers, `steer` and their own) at 15,
+/// within OpenGL's 16.
 pub(crate) const COLLIDERS_BINDING: u32 = 11;
 /// Where every kernel also finds its sub-step's parameter block, as
 /// read-only storage (`steer` in `shaders/sph/common.wgsl`).
