@@ -7,7 +7,6 @@ override SOLVER: u32 = 0u;
 
 @group(2) @binding(0) var<storage, read_write> args: array<u32>;
 
-
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = particle_index(gid, nwg);

@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use crate::fluid::gather::{GATHER_WIDTH, max_rows};
+use crate::fluid::gather::{GATHER_WIDTH, SAMPLED, WRITTEN, max_rows};
 use crate::gpu_types::MAX_NEIGHBOURS;
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_COLLIDERS, Particle, Pointer, Solver,
@@ -188,12 +188,12 @@ pub(crate) fn check_device(
         )?;
         check_limit(
             "max_sampled_textures_per_shader_stage",
-            5,
+            SAMPLED as u64,
             limits.max_sampled_textures_per_shader_stage as u64,
         )?;
         check_limit(
             "max_storage_textures_per_shader_stage",
-            1,
+            WRITTEN as u64,
             limits.max_storage_textures_per_shader_stage as u64,
         )?;
     }

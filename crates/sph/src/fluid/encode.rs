@@ -95,48 +95,31 @@ impl Fluid {
         timed: bool,
     ) {
         let dp = &d.pipelines;
-        let g = |w| Some(d.gather.group(w));
         self.encode_grid(encoder, offset, timed);
         let b = &self.buffers;
         d.gather
             .publish(encoder, self.n, &b.sorted_pos, &b.sorted_vel);
-        let (neighbours, density) = (&dp.neighbours, &dp.density);
-        self.pass_with(
+        let pass = |encoder: &mut wgpu::CommandEncoder, stage, pipeline, w| {
+            self.pass_with(
+                encoder,
+                stage,
+                pipeline,
+                Some(d.gather.group(w)),
+                offset,
+                timed,
+            );
+        };
+        pass(
             encoder,
             Stage::Neighbours,
-            neighbours,
-            g(Writes::Neighbours),
-            offset,
-            timed,
+            &dp.neighbours,
+            Writes::Neighbours,
         );
-        self.pass_with(
-            encoder,
-            Stage::Density,
-            density,
-            g(Writes::Warm),
-            offset,
-            timed,
-        );
+        pass(encoder, Stage::Density, &dp.density, Writes::Warm);
         self.encode_solve(encoder, d, 0, Stage::Divergence, offset, timed);
-        let viscosity = &dp.viscosity;
-        self.pass_with(
-            encoder,
-            Stage::Viscosity,
-            viscosity,
-            g(Writes::Nothing),
-            offset,
-            timed,
-        );
+        pass(encoder, Stage::Viscosity, &dp.viscosity, Writes::Nothing);
         self.encode_solve(encoder, d, 1, Stage::Pressure, offset, timed);
-        let integrate = &dp.integrate;
-        self.pass_with(
-            encoder,
-            Stage::Integrate,
-            integrate,
-            g(Writes::Nothing),
-            offset,
-            timed,
-        );
+        pass(encoder, Stage::Integrate, &dp.integrate, Writes::Nothing);
     }
 
     fn encode_solve(

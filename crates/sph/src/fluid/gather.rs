@@ -1,8 +1,7 @@
 //! DFSPH's gather textures: what the neighbour loops read of other slots
 //! (the lists, positions, velocities, this iteration's κ, the warm-start κ
-//! and the density),
-//! mirrored from the buffers into 2-D textures, and the bind groups (group 1
-//! of every DFSPH kernel) that expose them.
+//! and the density), mirrored from the buffers into 2-D textures, and the
+//! bind groups (group 1 of every DFSPH kernel) that expose them.
 //!
 //! Why: Mesa's llvmpipe compiles each storage-buffer load into a loop over
 //! the SIMD lanes with a branch per lane, while a texel fetch is gathered in
@@ -34,6 +33,7 @@ pub(crate) enum Writes {
     Kappa,
 }
 
+/// Every [`Writes`], in declaration order (`w as usize` indexes it).
 const VARIANTS: [Writes; 5] = [
     Writes::Nothing,
     Writes::Neighbours,
@@ -83,6 +83,26 @@ const SLOTS: [Slot; 5] = [
         write: Some((8, Writes::Warm)),
     },
 ];
+
+/// Where the lists, positions and velocities are in [`SLOTS`].
+const LISTS: usize = 0;
+const POSITIONS: usize = 1;
+const VELOCITIES: usize = 2;
+
+/// Textures a kernel samples at most, and writes at most (checked against
+/// the device by `check_device`).
+pub(crate) const SAMPLED: u32 = SLOTS.len() as u32;
+pub(crate) const WRITTEN: u32 = 1;
+
+impl Slot {
+    /// Where variant `w` binds this texture, and whether as storage.
+    fn binding(&self, w: Writes) -> (u32, bool) {
+        match self.write {
+            Some((binding, by)) if by == w => (binding, true),
+            _ => (self.read, false),
+        }
+    }
+}
 
 /// Rows of a gather texture holding `entries` texels.
 pub(crate) fn rows(entries: u64) -> u32 {
@@ -142,9 +162,9 @@ impl Gather {
         let layouts = VARIANTS.map(|w| {
             let entries: Vec<_> = SLOTS
                 .iter()
-                .map(|slot| match slot.write {
-                    Some((binding, by)) if by == w => storage_entry(binding, slot.format),
-                    _ => sampled_entry(slot.read, slot.format),
+                .map(|slot| match slot.binding(w) {
+                    (binding, true) => storage_entry(binding, slot.format),
+                    (binding, false) => sampled_entry(binding, slot.format),
                 })
                 .collect();
             bindings::layout(device, "dfsph::gather", &entries)
@@ -154,10 +174,7 @@ impl Gather {
                 .iter()
                 .zip(&views)
                 .map(|(slot, view)| wgpu::BindGroupEntry {
-                    binding: match slot.write {
-                        Some((binding, by)) if by == VARIANTS[g] => binding,
-                        _ => slot.read,
-                    },
+                    binding: slot.binding(VARIANTS[g]).0,
                     resource: wgpu::BindingResource::TextureView(view),
                 })
                 .collect();
@@ -174,16 +191,12 @@ impl Gather {
         }
     }
 
-    fn index(w: Writes) -> usize {
-        VARIANTS.iter().position(|v| *v == w).unwrap_or(0)
-    }
-
     pub fn layout(&self, w: Writes) -> &wgpu::BindGroupLayout {
-        &self.layouts[Self::index(w)]
+        &self.layouts[w as usize]
     }
 
     pub fn group(&self, w: Writes) -> &wgpu::BindGroup {
-        &self.groups[Self::index(w)]
+        &self.groups[w as usize]
     }
 
     /// After `sph::reorder`: the `n` sorted positions and velocities into
@@ -198,8 +211,8 @@ impl Gather {
         let (full, rest) = (n / GATHER_WIDTH, n % GATHER_WIDTH);
         let copies = [(0, full, GATHER_WIDTH), (full, 1, rest)];
         for (buffer, texture) in [
-            (sorted_pos, &self.textures[1]),
-            (sorted_vel, &self.textures[2]),
+            (sorted_pos, &self.textures[POSITIONS]),
+            (sorted_vel, &self.textures[VELOCITIES]),
         ] {
             for (row, height, width) in copies.into_iter().filter(|c| c.1 * c.2 > 0) {
                 let mut layout = row_layout(16);
@@ -223,7 +236,7 @@ impl Gather {
     /// Records a copy of the neighbour lists into `buffer` (at least
     /// [`Gather::lists_bytes`]), for read-back.
     pub fn copy_lists(&self, encoder: &mut wgpu::CommandEncoder, buffer: &wgpu::Buffer) {
-        let texture = &self.textures[0];
+        let texture = &self.textures[LISTS];
         encoder.copy_texture_to_buffer(
             texture.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
@@ -236,7 +249,7 @@ impl Gather {
 
     /// Bytes of the lists' texture, whole rows.
     pub fn lists_bytes(&self) -> u64 {
-        4 * GATHER_WIDTH as u64 * self.textures[0].height() as u64
+        4 * GATHER_WIDTH as u64 * self.textures[LISTS].height() as u64
     }
 }
 
@@ -275,5 +288,29 @@ fn storage_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::BindGroupLa
             view_dimension: wgpu::TextureViewDimension::D2,
         },
         count: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wgsl_rows_match() {
+        // the shaders index texels with a mask and a shift of these
+        let wgsl = crate::shaders::DFSPH_COMMON;
+        assert!(GATHER_WIDTH.is_power_of_two());
+        assert!(wgsl.contains(&format!("const GATHER_WIDTH: u32 = {GATHER_WIDTH}u;")));
+        let shift = GATHER_WIDTH.trailing_zeros();
+        assert!(wgsl.contains(&format!("const GATHER_SHIFT: u32 = {shift}u;")));
+    }
+
+    #[test]
+    fn each_variant_writes_at_most_one_texture() {
+        for w in VARIANTS {
+            assert_eq!(VARIANTS[w as usize], w);
+            let written = SLOTS.iter().filter(|s| s.binding(w).1).count() as u32;
+            assert!(written <= WRITTEN, "{w:?} writes {written}");
+        }
     }
 }
