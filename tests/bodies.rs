@@ -454,19 +454,26 @@ fn a_body_and_the_fluid_keep_their_momentum() {
         let fluid_momentum: Vec3 = ps.iter().map(|p| m * p.velocity).sum();
         let body = &world.states()[0];
         // the last frame's impulse is not read back yet; the one before is
-        // half applied
+        // half applied; the ball's added mass held some back
         let pending: Vec3 =
             fluid.read_body_forces().unwrap().bodies[0].impulse + world.bodies.owed_impulses()[0];
-        let total = fluid_momentum + mass * body.velocity + pending;
+        let withheld = world.bodies.withheld_momentum()[0];
+        let total = fluid_momentum + mass * body.velocity + pending + withheld;
         eprintln!(
-            "{solver}: fluid {fluid_momentum}, ball {} (speed {}), pending {pending}, total {total}, start {start_momentum}",
+            "{solver}: fluid {fluid_momentum}, ball {} (speed {}), pending {pending}, withheld {withheld}, total {total}, start {start_momentum}",
             mass * body.velocity,
             body.velocity
         );
-        // the ball has given the water a good share of its momentum
+        // the ball has given the water a good share of its momentum; of
+        // each impulse the added mass holds back at most m_a / (m + m_a) <=
+        // rho0 / (rho0 + rho_b), and here the impulses all point one way
         assert!(
             fluid_momentum.x > 0.1 * start_momentum.x,
             "{solver}: the water did not move"
+        );
+        assert!(
+            withheld.length() < 1000.0 / (1000.0 + 800.0) * fluid_momentum.length(),
+            "{solver}: the added mass held back {withheld} of the water's {fluid_momentum}"
         );
         assert!(
             (total - start_momentum).length() < 0.02 * start_momentum.length(),
@@ -587,5 +594,58 @@ fn a_sinking_crate_lands_on_the_floor_and_stays() {
     assert!(
         energy_ratio < 1.0,
         "kinetic energy {energy_ratio} times what the crate released"
+    );
+}
+
+/// The harbour's raft plank (600 kg/m³, 56 × 8 × 14 cm, at the harbour's
+/// spacing) let go with its keel 1 cm under the surface of still water.
+/// The water it pushes outweighs it about three times, and it answers a
+/// frame late: before the bodies carried an added mass (`AddedMass` in
+/// `crates/engine/src/bodies.rs`) it reached the water at 0.45 m/s and was
+/// sent back up at 0.96 m/s, clear of the surface, again and again. Two
+/// bounds a plank dropped into still water obeys: it never rises above where
+/// it was let go (it has no energy to), and it never moves faster upwards
+/// than it fell in.
+#[test]
+fn a_light_plank_let_go_on_the_water_does_not_bounce_out() {
+    let _serial = serial();
+    let level = level(
+        "(name: \"plank\", container: (min: (0.0, 0.0, 0.0), max: (0.9, 0.6, 0.5)),
+          fluid: (particle_spacing: 0.05, viscosity: 0.5),
+          fluid_blocks: [(min: (0.0, 0.0, 0.0), max: (0.9, 0.3, 0.5))],
+          camera: (position: (0.45, 0.8, 1.6)),
+          entities: [
+            (name: \"plank\", mesh: Box(half_extents: (0.28, 0.04, 0.07)), position: (0.45, 0.33, 0.25),
+             body: Dynamic(density: 600.0)),
+          ])",
+    );
+    let (mut fluid, mut world) = start(&level);
+    let start_y = world.states()[0].position.y;
+    let (mut falling, mut rising, mut highest) = (0.0f32, 0.0f32, f32::MIN);
+    let mut hit = false;
+    while fluid.time() < 1.5 {
+        frame(&mut fluid, &mut world, 1.0 / 60.0);
+        let p = world.states()[0].clone();
+        assert!(p.position.is_finite(), "plank {p:?}");
+        falling = falling.max(-p.velocity.y);
+        hit |= p.velocity.y > 0.0;
+        if hit {
+            rising = rising.max(p.velocity.y);
+            highest = highest.max(p.position.y);
+        }
+    }
+    assert_sane(fluid.params(), &fluid.read_particles().unwrap());
+    let p = world.states()[0].clone();
+    eprintln!(
+        "plank: fell in at {falling:.2} m/s, rose at most at {rising:.2} m/s to {highest:.3} m (let go at {start_y}); end {p:?}"
+    );
+    assert!(hit, "the plank never stopped falling");
+    assert!(
+        highest <= start_y,
+        "the plank rose to {highest} m, let go at {start_y}"
+    );
+    assert!(
+        rising < falling,
+        "the plank rose at {rising} m/s, having fallen in at {falling}"
     );
 }

@@ -27,6 +27,9 @@ const DRAG_MAX_ACCEL: f32 = 150.0;
 /// a ball thrown at the floor at 5 m/s sinks into it by about 1 mm before
 /// the contact holds it (at one 1/60 s step: 6 mm).
 const MAX_BODY_STEP: f32 = 1.0 / 240.0;
+/// Standard gravity (m/s²): the scale of the fluid's force at which a body
+/// counts as wholly wet, in a level with weaker gravity or none too.
+const STANDARD_GRAVITY: f32 = 9.81;
 
 fn v(a: Vec3) -> glamx::Vec3 {
     glamx::Vec3::from_array(a.to_array())
@@ -47,7 +50,7 @@ pub struct BodyState {
     pub orientation: Quat,
     pub velocity: Vec3,
     pub angular_velocity: Vec3,
-    /// kg.
+    /// kg: its own, without the water it carries along.
     pub mass: f32,
     /// The fluid's mean force on it now acting (N).
     pub fluid_force: Vec3,
@@ -115,6 +118,38 @@ pub struct Bodies {
     /// Per body: impulse received from the fluid minus impulse applied
     /// (N s): what the body is still owed, for momentum budgets.
     owed: Vec<Vec3>,
+    /// Per dynamic body: the water it carries along.
+    added: Vec<AddedMass>,
+    /// Per body: the momentum its added mass held back (N s), see
+    /// [`AddedMass`].
+    withheld: Vec<Vec3>,
+}
+
+/// The water a body carries along. The fluid answers a body's motion a
+/// frame late, and the water a light body pushes can outweigh it (under
+/// the harbour's planks, about three times their mass): a plank falling
+/// into the water at 0.45 m/s was sent back up at 0.96 m/s, and bounced
+/// on for seconds. So rapier moves each body with an added mass m_a =
+/// ρ0 V w, where V is the body's volume and w = |F| / (ρ0 V g) (at most 1)
+/// is how wet the fluid's held force F says it is: w = 0 in the air, its
+/// submerged share when it floats at rest, 1 under water or in a slam.
+/// Gravity acts on its own mass only. A slam's late impulse then bounces the
+/// plank back at 0.16 of its speed instead of 2.1. The price: the body
+/// answers the fluid more slowly (steady drift, buoyancy and drag are
+/// unchanged), and each frame the added mass holds back m_a (Δv − g dt) of
+/// the fluid's impulse, which [`Bodies::withheld_momentum`] counts.
+#[derive(Clone, Copy, Debug)]
+struct AddedMass {
+    /// The body's own mass (kg), centre of mass, principal moments of
+    /// inertia and their frame, in the body.
+    own: f32,
+    com: Vec3,
+    moments: Vec3,
+    frame: Quat,
+    /// ρ0 V (kg).
+    displaced: f32,
+    /// m_a for this frame (kg).
+    now: f32,
 }
 
 /// A rapier collider for an entity's shape, if it has one.
@@ -135,6 +170,7 @@ impl Bodies {
         let mut colliders = ColliderSet::new();
         let mut dynamic = Vec::new();
         let mut kinematic = Vec::new();
+        let mut added = Vec::new();
         for id in scene.dynamic_bodies() {
             let e = &scene.entities[id.0];
             let (Body::Dynamic { density }, Some(builder)) = (e.body, shape(e.mesh)) else {
@@ -147,11 +183,17 @@ impl Bodies {
                 .ccd_enabled(true)
                 .build();
             let handle = set.insert(body);
-            colliders.insert_with_parent(
-                builder.density(density).friction(0.6).build(),
-                handle,
-                &mut set,
-            );
+            let collider = builder.density(density).friction(0.6).build();
+            let own = collider.mass_properties();
+            added.push(AddedMass {
+                own: own.mass(),
+                com: g(own.local_com),
+                moments: g(own.principal_inertia()),
+                frame: Quat::from_array(own.principal_inertia_local_frame.to_array()),
+                displaced: own.mass() * params.rest_density / density,
+                now: 0.0,
+            });
+            colliders.insert_with_parent(collider, handle, &mut set);
             dynamic.push((id, handle));
         }
         for (i, e) in scene.entities.iter().enumerate() {
@@ -192,6 +234,7 @@ impl Bodies {
         }
         let fluid = vec![(Vec3::ZERO, Vec3::ZERO); dynamic.len()];
         let owed = vec![Vec3::ZERO; dynamic.len()];
+        let withheld = vec![Vec3::ZERO; dynamic.len()];
         Self {
             pipeline: PhysicsPipeline::new(),
             params: IntegrationParameters::default(),
@@ -210,6 +253,8 @@ impl Bodies {
             fluid,
             previous: None,
             owed,
+            added,
+            withheld,
         }
     }
 
@@ -243,6 +288,13 @@ impl Bodies {
         &self.owed
     }
 
+    /// Per body, the momentum its added mass has held back of the fluid's
+    /// impulses so far (N s); with [`Bodies::owed_impulses`], the fluid's
+    /// momentum and the bodies', it closes the momentum budget.
+    pub fn withheld_momentum(&self) -> &[Vec3] {
+        &self.withheld
+    }
+
     /// The fluid's force and torque now acting on each dynamic body.
     pub fn fluid_forces(&self) -> &[(Vec3, Vec3)] {
         &self.fluid
@@ -264,20 +316,43 @@ impl Bodies {
                 b.set_next_kinematic_position(Pose::from_parts(v(e.position), q(e.rotation)));
             }
         }
-        for (((id, handle), (force, torque)), owed) in
-            self.dynamic.iter().zip(&self.fluid).zip(&mut self.owed)
+        let wet_scale = self.gravity.length().max(STANDARD_GRAVITY);
+        let mut before = Vec::with_capacity(self.dynamic.len());
+        for ((((id, handle), (force, torque)), owed), added) in self
+            .dynamic
+            .iter()
+            .zip(&self.fluid)
+            .zip(&mut self.owed)
+            .zip(&mut self.added)
         {
             let (Some(e), Some(b)) = (scene.get(*id), self.set.get_mut(*handle)) else {
+                before.push(None);
                 continue;
             };
+            before.push(Some(g(b.linvel())));
             *owed -= *force * dt;
+            let wet = force.length() / (added.displaced * wet_scale);
+            let wet = if wet.is_finite() { wet.min(1.0) } else { 0.0 };
+            added.now = wet * added.displaced;
+            let share = added.now / added.own;
+            b.set_additional_mass_properties(
+                MassProperties::with_principal_inertia_frame(
+                    v(added.com),
+                    added.now,
+                    v(share * added.moments),
+                    q(added.frame),
+                ),
+                false,
+            );
+            b.recompute_mass_properties_from_colliders(&self.colliders);
             b.reset_forces(false);
             b.reset_torques(false);
-            let mut f = *force;
+            // rapier's gravity pulls the added mass too: that water floats
+            let mut f = *force - added.now * self.gravity;
             if let Some(target) = e.drag_target {
                 f += drag_force(
                     b.mass(),
-                    self.gravity,
+                    self.gravity * (added.own / b.mass()),
                     target - g(b.translation()),
                     g(b.linvel()),
                 );
@@ -305,10 +380,19 @@ impl Bodies {
                 &(),
             );
         }
-        for (id, handle) in &self.dynamic {
-            let (Some(e), Some(b)) = (scene.get_mut(*id), self.set.get(*handle)) else {
+        for ((((id, handle), added), withheld), before) in self
+            .dynamic
+            .iter()
+            .zip(&self.added)
+            .zip(&mut self.withheld)
+            .zip(before)
+        {
+            let (Some(e), Some(b), Some(before)) =
+                (scene.get_mut(*id), self.set.get(*handle), before)
+            else {
                 continue;
             };
+            *withheld += added.now * (g(b.linvel()) - before - self.gravity * dt);
             // the fluid's sub-steps move the collider from here to there
             e.prev_position = e.position;
             e.position = g(b.translation());
@@ -323,15 +407,16 @@ impl Bodies {
         self.dynamic
             .iter()
             .zip(&self.fluid)
-            .filter_map(|((id, handle), (force, _))| {
-                let (e, b) = (scene.get(*id)?, self.set.get(*handle)?);
+            .zip(&self.added)
+            .filter_map(|(((id, _), (force, _)), added)| {
+                let e = scene.get(*id)?;
                 Some(BodyState {
                     name: e.name.clone(),
                     position: e.position,
                     orientation: e.rotation,
                     velocity: e.velocity,
                     angular_velocity: e.angular_velocity,
-                    mass: b.mass(),
+                    mass: added.own,
                     fluid_force: *force,
                 })
             })
