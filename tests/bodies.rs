@@ -189,6 +189,9 @@ struct Floating {
     fractions: [f32; 2],
     /// Mean vertical speed over 0.1 s (m/s).
     speeds: [f32; 2],
+    /// The momentum the added mass held back over that second, over the
+    /// plank's weight's impulse in it.
+    withheld: [f32; 2],
 }
 
 /// Archimedes, with the default solver: let go 1.5 cm above their floating
@@ -219,6 +222,13 @@ fn bodies_float_sink_and_settle_as_archimedes_says() {
             "{}: still bobbing at {} m/s 5 s after release",
             f.names[b],
             f.speeds[b]
+        );
+        // at rest the added mass holds nothing back
+        assert!(
+            f.withheld[b] < 0.02,
+            "{}: the added mass held back {} of the weight's impulse at rest",
+            f.names[b],
+            f.withheld[b]
         );
     }
 }
@@ -281,6 +291,7 @@ fn archimedes_tank() -> Floating {
     // frame-to-frame noise of the particles' pressure
     let mut heights: Vec<[f32; 2]> = Vec::new();
     let (mut speed_sum, mut fraction_sum, mut late) = ([0.0f32; 2], [0.0f32; 2], 0);
+    let mut withheld_from: Option<[Vec3; 2]> = None;
     while fluid.time() < release + 6.0 {
         frame(&mut fluid, &mut world, dt);
         let states = world.states();
@@ -298,6 +309,10 @@ fn archimedes_tank() -> Floating {
                 .map(|s| (s.position, s.orientation))
                 .collect();
             let water = volume_level(n, spacing, area, &planks, half, stone_volume);
+            withheld_from.get_or_insert_with(|| {
+                let w = world.bodies.withheld_momentum();
+                [w[0], w[1]]
+            });
             let (now, before) = (heights[heights.len() - 1], heights[heights.len() - 7]);
             for b in 0..2 {
                 speed_sum[b] += (now[b] - before[b]).abs() / 0.1;
@@ -309,14 +324,20 @@ fn archimedes_tank() -> Floating {
     let ps = fluid.read_particles().unwrap();
     assert_sane(fluid.params(), &ps);
     let states = world.states();
+    let from = withheld_from.expect("no frame in the sixth second");
+    let withheld = [0, 1].map(|b| {
+        let weight = states[b].mass * 9.81 * (late as f32 * dt);
+        (world.bodies.withheld_momentum()[b] - from[b]).length() / weight
+    });
     let f = Floating {
         names: [states[0].name.clone(), states[1].name.clone()],
         fractions: fraction_sum.map(|s| s / late as f32),
         speeds: speed_sum.map(|s| s / late as f32),
+        withheld,
     };
     eprintln!(
-        "submerged {:?} (want 0.5, 0.25), vertical speeds {:?} m/s",
-        f.fractions, f.speeds
+        "submerged {:?} (want 0.5, 0.25), vertical speeds {:?} m/s, withheld {:?} of the weight's impulse",
+        f.fractions, f.speeds, f.withheld
     );
     // on the floor, where the sloshing may roll it (it did, at 12 cm/s)
     let stone = &states[2];

@@ -136,7 +136,7 @@ pub struct Bodies {
 /// Gravity acts on its own mass only. A slam's late impulse then bounces the
 /// plank back at 0.16 of its speed instead of 2.1. The price: the body
 /// answers the fluid more slowly (steady drift, buoyancy and drag are
-/// unchanged), and each frame the added mass holds back m_a (Δv − g dt) of
+/// unchanged), and each frame the added mass holds back m_a Δv of
 /// the fluid's impulse, which [`Bodies::withheld_momentum`] counts.
 #[derive(Clone, Copy, Debug)]
 struct AddedMass {
@@ -392,7 +392,7 @@ impl Bodies {
             else {
                 continue;
             };
-            *withheld += added.now * (g(b.linvel()) - before - self.gravity * dt);
+            *withheld += added.now * (g(b.linvel()) - before);
             // the fluid's sub-steps move the collider from here to there
             e.prev_position = e.position;
             e.position = g(b.translation());
