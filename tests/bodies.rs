@@ -618,55 +618,67 @@ fn a_sinking_crate_lands_on_the_floor_and_stays() {
     );
 }
 
-/// The harbour's raft plank (600 kg/m³, 56 × 8 × 14 cm, at the harbour's
-/// spacing) let go with its keel 1 cm under the surface of still water.
-/// The water it pushes outweighs it about three times, and it answers a
-/// frame late: before the bodies carried an added mass (`AddedMass` in
-/// `crates/engine/src/bodies.rs`) it reached the water at 0.45 m/s and was
-/// sent back up at 0.96 m/s, clear of the surface, again and again. Two
-/// bounds a plank dropped into still water obeys: it never rises above where
-/// it was let go (it has no energy to), and it never moves faster upwards
-/// than it fell in.
+/// The harbour's raft (three planks of 600 kg/m³, 56 × 8 × 14 cm, 2 cm
+/// apart, at the harbour's spacing) let go with their keels 1 cm under the
+/// surface of still water. The water they push together outweighs each
+/// about three times, and it answers a frame late: before the bodies carried
+/// an added mass (`AddedMass` in `crates/engine/src/bodies.rs`) the
+/// harbour's planks reached the water at 0.45 m/s and were sent back up at
+/// 0.96 m/s, clear of the surface, again and again. Two bounds planks
+/// dropped into still water obey: none rises above where it was let go (they
+/// have no energy to), and none moves faster upwards than it fell in.
 #[test]
-fn a_light_plank_let_go_on_the_water_does_not_bounce_out() {
+fn a_raft_let_go_on_the_water_does_not_bounce_out() {
     let _serial = serial();
-    let level = level(
-        "(name: \"plank\", container: (min: (0.0, 0.0, 0.0), max: (0.9, 0.6, 0.5)),
+    let plank = |name: &str, z: f32| {
+        format!(
+            "(name: \"{name}\", mesh: Box(half_extents: (0.28, 0.04, 0.07)), position: (0.5, 0.33, {z}), body: Dynamic(density: 600.0)),"
+        )
+    };
+    let level = level(&format!(
+        "(name: \"raft\", container: (min: (0.0, 0.0, 0.0), max: (1.0, 0.6, 0.7)),
           fluid: (particle_spacing: 0.05, viscosity: 0.5),
-          fluid_blocks: [(min: (0.0, 0.0, 0.0), max: (0.9, 0.3, 0.5))],
-          camera: (position: (0.45, 0.8, 1.6)),
-          entities: [
-            (name: \"plank\", mesh: Box(half_extents: (0.28, 0.04, 0.07)), position: (0.45, 0.33, 0.25),
-             body: Dynamic(density: 600.0)),
-          ])",
-    );
+          fluid_blocks: [(min: (0.0, 0.0, 0.0), max: (1.0, 0.3, 0.7))],
+          camera: (position: (0.5, 0.8, 1.8)),
+          entities: [{} {} {}])",
+        plank("plank 1", 0.19),
+        plank("plank 2", 0.35),
+        plank("plank 3", 0.51)
+    ));
     let (mut fluid, mut world) = start(&level);
     let start_y = world.states()[0].position.y;
-    let (mut falling, mut rising, mut highest) = (0.0f32, 0.0f32, f32::MIN);
-    let mut hit = false;
+    let (mut falling, mut rising, mut highest) = ([0.0f32; 3], [0.0f32; 3], [f32::MIN; 3]);
+    let mut hit = [false; 3];
     while fluid.time() < 1.5 {
         frame(&mut fluid, &mut world, 1.0 / 60.0);
-        let p = world.states()[0].clone();
-        assert!(p.position.is_finite(), "plank {p:?}");
-        falling = falling.max(-p.velocity.y);
-        hit |= p.velocity.y > 0.0;
-        if hit {
-            rising = rising.max(p.velocity.y);
-            highest = highest.max(p.position.y);
+        for (b, p) in world.states().iter().enumerate() {
+            assert!(p.position.is_finite(), "plank {p:?}");
+            falling[b] = falling[b].max(-p.velocity.y);
+            hit[b] |= p.velocity.y > 0.0;
+            if hit[b] {
+                rising[b] = rising[b].max(p.velocity.y);
+                highest[b] = highest[b].max(p.position.y);
+            }
         }
     }
     assert_sane(fluid.params(), &fluid.read_particles().unwrap());
-    let p = world.states()[0].clone();
     eprintln!(
-        "plank: fell in at {falling:.2} m/s, rose at most at {rising:.2} m/s to {highest:.3} m (let go at {start_y}); end {p:?}"
+        "raft: fell in at {falling:?} m/s, rose at most at {rising:?} m/s to {highest:?} m (let go at {start_y})"
     );
-    assert!(hit, "the plank never stopped falling");
-    assert!(
-        highest <= start_y,
-        "the plank rose to {highest} m, let go at {start_y}"
-    );
-    assert!(
-        rising < falling,
-        "the plank rose at {rising} m/s, having fallen in at {falling}"
-    );
+    for b in 0..3 {
+        assert!(hit[b], "plank {} never stopped falling", b + 1);
+        assert!(
+            highest[b] <= start_y,
+            "plank {} rose to {} m, let go at {start_y}",
+            b + 1,
+            highest[b]
+        );
+        assert!(
+            rising[b] < falling[b],
+            "plank {} rose at {} m/s, having fallen in at {}",
+            b + 1,
+            rising[b],
+            falling[b]
+        );
+    }
 }
