@@ -326,7 +326,7 @@ fn archimedes_tank() -> Floating {
     let states = world.states();
     let from = withheld_from.expect("no frame in the sixth second");
     let withheld = [0, 1].map(|b| {
-        let weight = states[b].mass * 9.81 * (late as f32 * dt);
+        let weight = states[b].mass * fluid.params().gravity.length() * (late as f32 * dt);
         (world.bodies.withheld_momentum()[b] - from[b]).length() / weight
     });
     let f = Floating {
@@ -479,6 +479,7 @@ fn a_body_and_the_fluid_keep_their_momentum() {
         let pending: Vec3 =
             fluid.read_body_forces().unwrap().bodies[0].impulse + world.bodies.owed_impulses()[0];
         let withheld = world.bodies.withheld_momentum()[0];
+        let rho0 = fluid.params().rest_density;
         let total = fluid_momentum + mass * body.velocity + pending + withheld;
         eprintln!(
             "{solver}: fluid {fluid_momentum}, ball {} (speed {}), pending {pending}, withheld {withheld}, total {total}, start {start_momentum}",
@@ -493,7 +494,7 @@ fn a_body_and_the_fluid_keep_their_momentum() {
             "{solver}: the water did not move"
         );
         assert!(
-            withheld.length() < 1000.0 / (1000.0 + 800.0) * fluid_momentum.length(),
+            withheld.length() < rho0 / (rho0 + 800.0) * fluid_momentum.length(),
             "{solver}: the added mass held back {withheld} of the water's {fluid_momentum}"
         );
         assert!(

@@ -120,9 +120,6 @@ pub struct Bodies {
     owed: Vec<Vec3>,
     /// Per dynamic body: the water it carries along.
     added: Vec<AddedMass>,
-    /// Per body: the momentum its added mass held back (N s), see
-    /// [`AddedMass`].
-    withheld: Vec<Vec3>,
 }
 
 /// The water a body carries along. The fluid answers a body's motion a
@@ -134,7 +131,8 @@ pub struct Bodies {
 /// is how wet the fluid's held force F says it is: w = 0 in the air, its
 /// submerged share when it floats at rest, 1 under water or in a slam.
 /// Gravity acts on its own mass only. A slam's late impulse then bounces the
-/// plank back at 0.16 of its speed instead of 2.1. The price: the body
+/// plank back at about 0.16 of its speed instead of 2.1 (the raft test
+/// measures 0.28). The price: the body
 /// answers the fluid more slowly (steady drift, buoyancy and drag are
 /// unchanged), and each frame the added mass holds back m_a Δv of
 /// the fluid's impulse, which [`Bodies::withheld_momentum`] counts.
@@ -150,6 +148,8 @@ struct AddedMass {
     displaced: f32,
     /// m_a for this frame (kg).
     now: f32,
+    /// The momentum it has held back so far (N s).
+    withheld: Vec3,
 }
 
 /// A rapier collider for an entity's shape, if it has one.
@@ -192,6 +192,7 @@ impl Bodies {
                 frame: Quat::from_array(own.principal_inertia_local_frame.to_array()),
                 displaced: own.mass() * params.rest_density / density,
                 now: 0.0,
+                withheld: Vec3::ZERO,
             });
             colliders.insert_with_parent(collider, handle, &mut set);
             dynamic.push((id, handle));
@@ -234,7 +235,6 @@ impl Bodies {
         }
         let fluid = vec![(Vec3::ZERO, Vec3::ZERO); dynamic.len()];
         let owed = vec![Vec3::ZERO; dynamic.len()];
-        let withheld = vec![Vec3::ZERO; dynamic.len()];
         Self {
             pipeline: PhysicsPipeline::new(),
             params: IntegrationParameters::default(),
@@ -254,7 +254,6 @@ impl Bodies {
             previous: None,
             owed,
             added,
-            withheld,
         }
     }
 
@@ -291,8 +290,8 @@ impl Bodies {
     /// Per body, the momentum its added mass has held back of the fluid's
     /// impulses so far (N s); with [`Bodies::owed_impulses`], the fluid's
     /// momentum and the bodies', it closes the momentum budget.
-    pub fn withheld_momentum(&self) -> &[Vec3] {
-        &self.withheld
+    pub fn withheld_momentum(&self) -> Vec<Vec3> {
+        self.added.iter().map(|a| a.withheld).collect()
     }
 
     /// The fluid's force and torque now acting on each dynamic body.
@@ -380,19 +379,14 @@ impl Bodies {
                 &(),
             );
         }
-        for ((((id, handle), added), withheld), before) in self
-            .dynamic
-            .iter()
-            .zip(&self.added)
-            .zip(&mut self.withheld)
-            .zip(before)
+        for (((id, handle), added), before) in self.dynamic.iter().zip(&mut self.added).zip(before)
         {
             let (Some(e), Some(b), Some(before)) =
                 (scene.get_mut(*id), self.set.get(*handle), before)
             else {
                 continue;
             };
-            *withheld += added.now * (g(b.linvel()) - before);
+            added.withheld += added.now * (g(b.linvel()) - before);
             // the fluid's sub-steps move the collider from here to there
             e.prev_position = e.position;
             e.position = g(b.translation());
