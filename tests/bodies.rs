@@ -349,6 +349,88 @@ fn archimedes_tank() -> Floating {
     f
 }
 
+/// A ball of 600 kg/m³ (the dam break's) let go 3 cm above its floating
+/// depth into still water, at 30 frames a second as a game runs them:
+/// it floats still at the depth Archimedes gives under Earth's gravity,
+/// and again after the panel's gravity slider jumps to −30 m/s² (over the
+/// third second of each: heights within a quarter radius, 2.5 cm, of each
+/// other, and their middle within 1.5 cm of the water's volume's level
+/// plus the cap a 0.6 share of the ball fills). Measured 2026-12-22 on
+/// lavapipe: 0.49 and 1.51 cm, 0.53 and 0.50 cm off. At −30 a bob of
+/// ±6 mm at about 2.5 Hz lingers, shrinking by a tenth a second: the lag
+/// term is first order in the frame's phase (ω dt = 0.5 there).
+/// Before 2026-12-22 neither held. The bodies kept the level's gravity
+/// when the panel changed it, and the ball weighed a third of what the
+/// water's buoyancy expected. And the buoyancy, a frame late, is a spring
+/// pulling towards where the ball was: negative damping, which `Bodies`'s
+/// lag term now adds back.
+#[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
+fn a_ball_floats_still_at_30_frames_a_second() {
+    let _serial = serial();
+    let (radius, spacing, depth) = (0.1f32, 0.042f32, 0.336f32);
+    // a cap of depth x r holds x² (3 − x) / 4 of the ball, 0.6 of it for
+    // 600 kg/m³ in water (x = 1.1341)
+    let x = 1.134_14f32;
+    assert!((x * x * (3.0 - x) / 4.0 - 0.6).abs() < 1e-4);
+    let (w, d) = (1.26f32, 0.588f32);
+    let sunk = 0.6 * 4.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
+    let water = volume_level(
+        ((w / spacing).round() * (depth / spacing).round() * (d / spacing).round()) as usize,
+        spacing,
+        w * d,
+        &[],
+        Vec3::ZERO,
+        sunk,
+    );
+    let level = level(&format!(
+        "(name: \"bobbing\", container: (min: (0.0, 0.0, 0.0), max: ({w}, 0.8, {d})),
+          fluid: (particle_spacing: {spacing}),
+          fluid_blocks: [(min: (0.0, 0.0, 0.0), max: ({w}, {depth}, {d}))],
+          camera: (position: (0.6, 0.8, 2.0)),
+          entities: [
+            (name: \"ball\", mesh: Sphere(radius: {radius}), position: ({}, {}, {}),
+             body: Dynamic(density: 600.0)),
+          ])",
+        0.5 * w,
+        water + radius * (1.0 - x) + 0.03,
+        0.5 * d
+    ));
+    let (mut fluid, mut world) = start(&level);
+    // the particles the ball's start leaves (it overlaps the lattice)
+    let floats_at =
+        volume_level(fluid.len(), spacing, w * d, &[], Vec3::ZERO, sunk) + radius * (1.0 - x);
+    let ball = world.scene.find("ball").unwrap();
+    let dt = 1.0 / 30.0;
+    let mut settle_and_measure = |fluid: &mut Fluid, until: f64, what: &str| {
+        while fluid.time() < until - 1.0 {
+            frame(fluid, &mut world, dt);
+        }
+        let (mut lo, mut hi) = (f32::MAX, f32::MIN);
+        while fluid.time() < until {
+            frame(fluid, &mut world, dt);
+            let e = &world.scene.entities[ball.0];
+            lo = lo.min(e.position.y);
+            hi = hi.max(e.position.y);
+        }
+        assert_sane(fluid.params(), &fluid.read_particles().unwrap());
+        eprintln!("{what}: the ball between {lo:.4} and {hi:.4} m; Archimedes: {floats_at:.4} m");
+        assert!(hi - lo < 0.25 * radius, "{what}: bobbing {:.3} m", hi - lo);
+        let mid = 0.5 * (lo + hi);
+        assert!(
+            (mid - floats_at).abs() < 0.015,
+            "{what}: floats at {mid} m, Archimedes {floats_at} m"
+        );
+    };
+    settle_and_measure(&mut fluid, 3.0, "g = −9.81");
+    let strong = onde_sph::FluidParams {
+        gravity: Vec3::new(0.0, -30.0, 0.0),
+        ..*fluid.params()
+    };
+    fluid.set_params(strong).unwrap();
+    settle_and_measure(&mut fluid, 6.0, "g = −30");
+}
+
 /// No particle deeper than a quarter spacing inside any collider.
 fn assert_nobody_inside(fluid: &Fluid, world: &BodyWorld, ps: &[ParticleState]) {
     let colliders = world.scene.colliders();

@@ -6,11 +6,13 @@ mod common;
 
 use common::{assert_level_sane as assert_sane, gpu};
 use glam::Vec3;
+use onde_engine::bodies::BodyState;
 use onde_engine::fluid::controls::{
     GRAVITY_RANGE, POINTER_RADIUS_RANGE, POINTER_STRENGTH_RANGE, SPACING_RANGE, STIFFNESS_RANGE,
     SUBSTEP_RANGE, VISCOSITY_RANGE,
 };
 use onde_engine::fluid::{Controls, SizeOptions, SphHook};
+use onde_engine::level::MeshKind;
 use onde_engine::{FluidHook, InteractionState, Scene, load_level};
 use onde_sph::ParticleState;
 
@@ -33,6 +35,15 @@ fn panel_extremes_keep_the_fluid_stable() {
 /// 214 J released, 115 J of it in the first three sub-steps from the
 /// lattice's 4-7 % over ρ0 at the walls. And until the test kept one scene
 /// (below): 558 J against 283 J released at the last corner.
+///
+/// The budget counts the level's dynamic body, the ball, with the water
+/// (its kinetic, rotational and potential energy). It once counted the
+/// water alone, and failed on CI by 0.05 J at the corner g = −30
+/// (2026-12-22): the bodies kept the level's gravity when the panel
+/// changed it ([`onde_engine::bodies::Bodies::follow`]), so the ball
+/// weighed a third of what the water's buoyancy expected. With the ball
+/// in the budget that corner read 3.47 J over it; since the fix, 0.30 J
+/// under it.
 #[test]
 #[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn panel_corners_conserve_energy_dfsph() {
@@ -45,12 +56,39 @@ fn panel_corners_conserve_energy_wcsph() {
     panel_extremes(onde_sph::Solver::Wcsph, true);
 }
 
+/// A dynamic body's kinetic (linear and rotational) and potential energy
+/// under `gravity` (J), its shape's inertia about its centre.
+fn body_energy(state: &BodyState, mesh: MeshKind, gravity: Vec3) -> (f64, f64) {
+    let m = state.mass as f64;
+    let w = state.orientation.inverse() * state.angular_velocity;
+    let moments = match mesh {
+        MeshKind::Sphere { radius } => Vec3::splat(0.4 * radius * radius),
+        MeshKind::Box { half_extents: h } => {
+            Vec3::new(
+                h.y * h.y + h.z * h.z,
+                h.x * h.x + h.z * h.z,
+                h.x * h.x + h.y * h.y,
+            ) / 3.0
+        }
+        MeshKind::Plane { .. } => Vec3::ZERO,
+    };
+    (
+        m * 0.5 * (state.velocity.length_squared() + (moments * w * w).element_sum()) as f64,
+        -m * gravity.dot(state.position) as f64,
+    )
+}
+
 /// What a run calls with the particles after every frame.
 type PerFrame<'a> = dyn FnMut(&[ParticleState]) + 'a;
 
 fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     let g = gpu();
     let level = load_level(onde_engine::resolve_level("dam_break").unwrap()).unwrap();
+    let meshes: std::collections::HashMap<String, MeshKind> = level
+        .entities
+        .iter()
+        .map(|e| (e.name.clone(), e.mesh))
+        .collect();
     // one scene for the whole run, as the game keeps it: the bodies write
     // their poses into it, and each frame's colliders sweep from the last
     // pose to the new one (a fresh copy each frame swept the ball from its
@@ -97,6 +135,11 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
         ),
     ];
     let interaction = InteractionState::default();
+    // the bodies' states after the last frame, for the budget
+    let bodies = std::cell::RefCell::new(
+        hook.bodies()
+            .map_or_else(Vec::new, |b| b.states(&scene.borrow())),
+    );
     // n frames of 1/30 s, and on until `seconds` are simulated (a corner
     // of one sub-step a frame simulates less than its frames); `each` sees
     // the particles after every frame, if given
@@ -108,6 +151,9 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
             hook.step(&mut enc, &mut scene.borrow_mut(), 1.0 / 30.0, &interaction);
             g.queue.submit([enc.finish()]);
             frames += 1;
+            *bodies.borrow_mut() = hook
+                .bodies()
+                .map_or_else(Vec::new, |b| b.states(&scene.borrow()));
             if let Some(each) = each.as_mut() {
                 each(&hook.fluid().unwrap().read_particles().unwrap());
             }
@@ -143,13 +189,18 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
             }
             _ => 0.0,
         };
+        // and the bodies', which trade energy with the water
         let energies = |ps: &[ParticleState]| {
-            ps.iter().fold((0.0f64, 0.0f64), |(ke, pe), q| {
+            let fluid = ps.iter().fold((0.0f64, 0.0f64), |(ke, pe), q| {
                 let m = mass as f64;
                 (
                     ke + m * (0.5 * q.velocity.length_squared() as f64 + elastic(q.density as f64)),
                     pe - m * (p.gravity.dot(q.position)) as f64,
                 )
+            });
+            bodies.borrow().iter().fold(fluid, |(ke, pe), b| {
+                let (kb, pb) = body_energy(b, meshes[&b.name], p.gravity);
+                (ke + kb, pe + pb)
             })
         };
         let (ke0, pe0) = energies(&hook.fluid().unwrap().read_particles().unwrap());

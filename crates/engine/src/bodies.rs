@@ -105,7 +105,10 @@ pub struct Bodies {
     multibody: MultibodyJointSet,
     soft: SoftBodySet,
     ccd: CCDSolver,
+    /// The fluid's gravity and rest density, followed each frame
+    /// ([`Bodies::follow`]).
     gravity: Vec3,
+    rest_density: f32,
     /// Dynamic entities, in the order of their fluid colliders.
     dynamic: Vec<(EntityId, RigidBodyHandle)>,
     kinematic: Vec<(EntityId, RigidBodyHandle)>,
@@ -115,6 +118,10 @@ pub struct Bodies {
     /// The frame read back before the last; `None` until the first one
     /// arrives, and until then the bodies wait where they are.
     previous: Option<BodyForces>,
+    /// How far behind the bodies the held force is (s): the last frame read
+    /// back, the time the bodies have moved on since the mean pose the
+    /// force was measured at.
+    lag: f32,
     /// Per body: impulse received from the fluid minus impulse applied
     /// (N s): what the body is still owed, for momentum budgets.
     owed: Vec<Vec3>,
@@ -144,11 +151,13 @@ struct AddedMass {
     com: Vec3,
     moments: Vec3,
     frame: Quat,
-    /// ρ0 V (kg).
-    displaced: f32,
+    /// Its volume (m³) and shape.
+    volume: f32,
+    shape: MeshKind,
     /// m_a for this frame (kg).
     now: f32,
-    /// The momentum it has held back so far (N s).
+    /// The momentum it has held back so far, less the lag term's impulses
+    /// (N s).
     withheld: Vec3,
 }
 
@@ -190,7 +199,8 @@ impl Bodies {
                 com: g(own.local_com),
                 moments: g(own.principal_inertia()),
                 frame: Quat::from_array(own.principal_inertia_local_frame.to_array()),
-                displaced: own.mass() * params.rest_density / density,
+                volume: own.mass() / density,
+                shape: e.mesh,
                 now: 0.0,
                 withheld: Vec3::ZERO,
             });
@@ -248,10 +258,12 @@ impl Bodies {
             soft: SoftBodySet::new(),
             ccd: CCDSolver::new(),
             gravity,
+            rest_density: params.rest_density,
             dynamic,
             kinematic,
             fluid,
             previous: None,
+            lag: 0.0,
             owed,
             added,
         }
@@ -277,6 +289,7 @@ impl Bodies {
             );
             self.owed[b] += now.impulse;
         }
+        self.lag = forces.simulated;
         self.previous = Some(forces);
     }
 
@@ -288,8 +301,9 @@ impl Bodies {
     }
 
     /// Per body, the momentum its added mass has held back of the fluid's
-    /// impulses so far (N s); with [`Bodies::owed_impulses`], the fluid's
-    /// momentum and the bodies', it closes the momentum budget.
+    /// impulses so far, less what the lag term gave it (N s; zero without
+    /// gravity); with [`Bodies::owed_impulses`], the fluid's momentum and
+    /// the bodies', it closes the momentum budget.
     pub fn withheld_momentum(&self) -> Vec<Vec3> {
         self.added.iter().map(|a| a.withheld).collect()
     }
@@ -297,6 +311,24 @@ impl Bodies {
     /// The fluid's force and torque now acting on each dynamic body.
     pub fn fluid_forces(&self) -> &[(Vec3, Vec3)] {
         &self.fluid
+    }
+
+    /// Takes the fluid's gravity and rest density, which the panel changes
+    /// while the bodies run. Until 2026-12-22 the bodies kept the level's:
+    /// with the gravity slider at −30 m/s² the dam break's ball weighed a
+    /// third of what the water's buoyancy expected and leapt 0.4 m clear
+    /// of the surface, over and over. A change of gravity wakes every body
+    /// (one asleep on the floor would otherwise ignore gravity turned up).
+    pub fn follow(&mut self, params: &FluidParams) {
+        if params.gravity != self.gravity {
+            for (_, handle) in &self.dynamic {
+                if let Some(b) = self.set.get_mut(*handle) {
+                    b.wake_up(true);
+                }
+            }
+        }
+        self.gravity = params.gravity;
+        self.rest_density = params.rest_density;
     }
 
     /// Advances the bodies by `dt` simulated seconds under gravity, the
@@ -330,9 +362,10 @@ impl Bodies {
             };
             before.push(Some(g(b.linvel())));
             *owed -= *force * dt;
-            let wet = force.length() / (added.displaced * wet_scale);
+            let displaced = self.rest_density * added.volume;
+            let wet = force.length() / (displaced * wet_scale);
             let wet = if wet.is_finite() { wet.min(1.0) } else { 0.0 };
-            added.now = wet * added.displaced;
+            added.now = wet * displaced;
             let share = added.now / added.own;
             b.set_additional_mass_properties(
                 MassProperties::with_principal_inertia_frame(
@@ -348,6 +381,21 @@ impl Bodies {
             b.reset_torques(false);
             // rapier's gravity pulls the added mass too: that water floats
             let mut f = *force - added.now * self.gravity;
+            // the held force is the buoyancy of where the body was `lag`
+            // ago, and a spring that pulls towards where the body was
+            // feeds its bobbing (a delayed restoring force −K x(t − τ) is
+            // −K x + K τ v: negative damping K τ). Add back the K τ v the
+            // delay took, K = ρ0 |g| A the buoyancy's stiffness at the
+            // waterline, at most what stops the body within the frame
+            let down = self.gravity.normalize_or_zero();
+            let stiffness = self.rest_density
+                * self.gravity.length()
+                * waterplane(added.shape, e.rotation, down, wet);
+            let damping = (stiffness * self.lag).min(b.mass() / dt);
+            let lag_force = -damping * g(b.linvel()).dot(down) * down;
+            f += lag_force;
+            // the fluid never feels it: the momentum budget counts it
+            added.withheld -= lag_force * dt;
             if let Some(target) = e.drag_target {
                 f += drag_force(
                     b.mass(),
@@ -418,6 +466,38 @@ impl Bodies {
     }
 }
 
+/// The area of a body's section at the waterline (m²), from `wet`, the
+/// share of it under water: a sphere's where the cap of that volume ends, a
+/// box's its shadow along `down` (its section when upright, more when
+/// tilted). Zero in the air and wholly under water, where buoyancy does not
+/// change with depth.
+fn waterplane(shape: MeshKind, rotation: Quat, down: Vec3, wet: f32) -> f32 {
+    if !(wet > 0.0 && wet < 1.0) {
+        return 0.0;
+    }
+    match shape {
+        MeshKind::Sphere { radius } => {
+            // a cap of depth x r holds x² (3 − x) / 4 of the ball
+            let (mut lo, mut hi) = (0.0f32, 2.0f32);
+            for _ in 0..24 {
+                let x = 0.5 * (lo + hi);
+                if x * x * (3.0 - x) / 4.0 < wet {
+                    lo = x;
+                } else {
+                    hi = x;
+                }
+            }
+            let x = 0.5 * (lo + hi);
+            std::f32::consts::PI * radius * radius * x * (2.0 - x)
+        }
+        MeshKind::Box { half_extents: h } => {
+            let d = (rotation.inverse() * down).abs();
+            4.0 * (h.y * h.z * d.x + h.x * h.z * d.y + h.x * h.y * d.z)
+        }
+        MeshKind::Plane { .. } => 0.0,
+    }
+}
+
 /// The drag spring's force: critically damped towards `offset` (target −
 /// centre), gravity held, capped at [`DRAG_MAX_ACCEL`].
 fn drag_force(mass: f32, gravity: Vec3, offset: Vec3, velocity: Vec3) -> Vec3 {
@@ -435,6 +515,7 @@ pub fn advance_bodies(
     scene: &mut Scene,
     dt: f32,
 ) -> Result<(), FluidError> {
+    bodies.follow(fluid.params());
     if let Some(forces) = fluid.body_forces() {
         bodies.receive(forces);
     }
