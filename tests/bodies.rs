@@ -356,8 +356,8 @@ fn archimedes_tank() -> Floating {
 /// third second of each: heights within a quarter radius, 2.5 cm, of each
 /// other, and their middle within 1.5 cm of the water's volume's level
 /// plus the cap a 0.6 share of the ball fills). Measured 2026-12-22 on
-/// lavapipe: 0.49 and 1.51 cm, 0.53 and 0.50 cm off. At −30 a bob of
-/// ±6 mm at about 2.5 Hz lingers, shrinking by a tenth a second: the lag
+/// lavapipe: 0.86 and 0.96 cm, 0.55 and 0.54 cm off. At −30 a bob of
+/// about ±5 mm at about 2.5 Hz is left in the third second: the lag
 /// term is first order in the frame's phase (ω dt = 0.5 there).
 /// Before 2026-12-22 neither held. The bodies kept the level's gravity
 /// when the panel changed it, and the ball weighed a third of what the

@@ -42,7 +42,7 @@ fn panel_extremes_keep_the_fluid_stable() {
 /// (2026-12-22): the bodies kept the level's gravity when the panel
 /// changed it ([`onde_engine::bodies::Bodies::follow`]), so the ball
 /// weighed a third of what the water's buoyancy expected. With the ball
-/// in the budget that corner read 3.47 J over it; since the fix, 0.30 J
+/// in the budget that corner read 3.09 J over it; since the fix, 0.30-0.34 J
 /// under it.
 #[test]
 #[ignore = "long: cargo test -- --ignored --skip known_limit"]

@@ -118,9 +118,10 @@ pub struct Bodies {
     /// The frame read back before the last; `None` until the first one
     /// arrives, and until then the bodies wait where they are.
     previous: Option<BodyForces>,
-    /// How far behind the bodies the held force is (s): the last frame read
-    /// back, the time the bodies have moved on since the mean pose the
-    /// force was measured at.
+    /// How far behind the bodies the held force is (s): the time they have
+    /// moved on since the mean pose it was measured at, half the two
+    /// frames it averages (each frame's impulse is its sweep's, centred
+    /// half a frame back).
     lag: f32,
     /// Per body: impulse received from the fluid minus impulse applied
     /// (N s): what the body is still owed, for momentum budgets.
@@ -289,7 +290,7 @@ impl Bodies {
             );
             self.owed[b] += now.impulse;
         }
-        self.lag = forces.simulated;
+        self.lag = 0.5 * time;
         self.previous = Some(forces);
     }
 
@@ -301,9 +302,9 @@ impl Bodies {
     }
 
     /// Per body, the momentum its added mass has held back of the fluid's
-    /// impulses so far, less what the lag term gave it (N s; zero without
-    /// gravity); with [`Bodies::owed_impulses`], the fluid's momentum and
-    /// the bodies', it closes the momentum budget.
+    /// impulses so far, less what the lag term gave it (N s; the lag term
+    /// is zero without gravity); with [`Bodies::owed_impulses`], the
+    /// fluid's momentum and the bodies', it closes the momentum budget.
     pub fn withheld_momentum(&self) -> Vec<Vec3> {
         self.added.iter().map(|a| a.withheld).collect()
     }
@@ -387,10 +388,19 @@ impl Bodies {
             // −K x + K τ v: negative damping K τ). Add back the K τ v the
             // delay took, K = ρ0 |g| A the buoyancy's stiffness at the
             // waterline, at most what stops the body within the frame
+            // how much of it is under water, from the held force's share
+            // of its whole buoyancy (w above is scaled to at least 9.81
+            // m/s², and counts drag in any direction)
             let down = self.gravity.normalize_or_zero();
+            let afloat = -force.dot(down) / (displaced * self.gravity.length());
+            let afloat = if afloat.is_finite() {
+                afloat.clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
             let stiffness = self.rest_density
                 * self.gravity.length()
-                * waterplane(added.shape, e.rotation, down, wet);
+                * waterplane(added.shape, e.rotation, down, afloat);
             let damping = (stiffness * self.lag).min(b.mass() / dt);
             let lag_force = -damping * g(b.linvel()).dot(down) * down;
             f += lag_force;
@@ -466,13 +476,13 @@ impl Bodies {
     }
 }
 
-/// The area of a body's section at the waterline (m²), from `wet`, the
+/// The area of a body's section at the waterline (m²), from `afloat`, the
 /// share of it under water: a sphere's where the cap of that volume ends, a
-/// box's its shadow along `down` (its section when upright, more when
-/// tilted). Zero in the air and wholly under water, where buoyancy does not
-/// change with depth.
-fn waterplane(shape: MeshKind, rotation: Quat, down: Vec3, wet: f32) -> f32 {
-    if !(wet > 0.0 && wet < 1.0) {
+/// box's its shadow along `down` (its section when upright, an upper bound
+/// when tilted). Zero in the air and wholly under water, where buoyancy
+/// does not change with depth.
+fn waterplane(shape: MeshKind, rotation: Quat, down: Vec3, afloat: f32) -> f32 {
+    if !(afloat > 0.0 && afloat < 1.0) {
         return 0.0;
     }
     match shape {
@@ -481,7 +491,7 @@ fn waterplane(shape: MeshKind, rotation: Quat, down: Vec3, wet: f32) -> f32 {
             let (mut lo, mut hi) = (0.0f32, 2.0f32);
             for _ in 0..24 {
                 let x = 0.5 * (lo + hi);
-                if x * x * (3.0 - x) / 4.0 < wet {
+                if x * x * (3.0 - x) / 4.0 < afloat {
                     lo = x;
                 } else {
                     hi = x;
