@@ -42,8 +42,10 @@ fn panel_extremes_keep_the_fluid_stable() {
 /// (2026-12-22): the bodies kept the level's gravity when the panel
 /// changed it ([`onde_engine::bodies::Bodies::follow`]), so the ball
 /// weighed a third of what the water's buoyancy expected. With the ball
-/// in the budget that corner read 3.09 J over it; since the fix, 0.30-0.34 J
-/// under it.
+/// in the budget that corner read 3.09 J over it; since the fix, 0.17-0.34 J
+/// under it, from run to run. That is closer than the potential energy a
+/// compression within DFSPH's tolerance can move at 30 m/s² (0.74 J), so
+/// the budget now allows that too; that corner then reads 0.70 J under.
 #[test]
 #[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn panel_corners_conserve_energy_dfsph() {
@@ -165,6 +167,8 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     let run = |hook: &mut SphHook, n: u32| run_for(hook, n, 0.0, None);
     let mass = hook.fluid().unwrap().derived().mass;
     let height = level.container.max.y - level.container.min.y;
+    let area = (level.container.max.x - level.container.min.x)
+        * (level.container.max.z - level.container.min.z);
     for (k, eta, substeps, gy) in corners {
         let p = onde_sph::FluidParams {
             stiffness: k,
@@ -198,12 +202,38 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
                     pe - m * (p.gravity.dot(q.position)) as f64,
                 )
             });
-            bodies.borrow().iter().fold(fluid, |(ke, pe), b| {
+            let fl = fluid;
+            let r = bodies.borrow().iter().fold(fluid, |(ke, pe), b| {
                 let (kb, pb) = body_energy(b, meshes[&b.name], p.gravity);
                 (ke + kb, pe + pb)
-            })
+            });
+            if gy < -20.0 {
+                eprintln!(
+                    "DBG fluid ke {:.3} pe {:.3} | ball ke {:.3} pe {:.3}",
+                    fl.0,
+                    fl.1,
+                    r.0 - fl.0,
+                    r.1 - fl.1
+                );
+            }
+            r
         };
-        let (ke0, pe0) = energies(&hook.fluid().unwrap().read_particles().unwrap());
+        let start = hook.fluid().unwrap().read_particles().unwrap();
+        let (ke0, pe0) = energies(&start);
+        // DFSPH holds the mean compression under its tolerance ε, not at
+        // zero, so two states may differ by ε in it: that moves the water's
+        // centre of mass by ε H / 2 (H its depth at rest) and reads as
+        // M |g| ε H / 2 of potential energy released (0.74 J at 30 m/s²,
+        // against the 0.2 J the 5 % gave at that corner's start); WCSPH's
+        // compression is the elastic energy above
+        let water = start.len() as f64 * mass as f64;
+        let depth = water / (rho0 * (area as f64));
+        let squeeze = match solver {
+            onde_sph::Solver::Dfsph => {
+                water * gy.abs() as f64 * p.density_tolerance as f64 * depth / 2.0
+            }
+            onde_sph::Solver::Wcsph => 0.0,
+        };
         // checked after every frame, so a jolt the fluid later dissipates
         // is caught too (the lattice's walls, before relaxing, gave one in
         // the first three sub-steps)
@@ -212,7 +242,7 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
         let mut track = |ps: &[ParticleState]| {
             let (ke, pe) = energies(ps);
             let released = pe0 - pe;
-            let allowed = ke0 + released.max(0.0) + 0.05 * (ke0 + released.abs()) + 1e-9;
+            let allowed = ke0 + released.max(0.0) + 0.05 * (ke0 + released.abs()) + squeeze + 1e-9;
             if ke - allowed > worst.0 {
                 worst = (ke - allowed, ke, released);
             }
