@@ -138,10 +138,11 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     ];
     let interaction = InteractionState::default();
     // the bodies' states after the last frame, for the budget
-    let bodies = std::cell::RefCell::new(
+    let states = |hook: &SphHook| {
         hook.bodies()
-            .map_or_else(Vec::new, |b| b.states(&scene.borrow())),
-    );
+            .map_or_else(Vec::new, |b| b.states(&scene.borrow()))
+    };
+    let bodies = std::cell::RefCell::new(states(&hook));
     // n frames of 1/30 s, and on until `seconds` are simulated (a corner
     // of one sub-step a frame simulates less than its frames); `each` sees
     // the particles after every frame, if given
@@ -153,9 +154,7 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
             hook.step(&mut enc, &mut scene.borrow_mut(), 1.0 / 30.0, &interaction);
             g.queue.submit([enc.finish()]);
             frames += 1;
-            *bodies.borrow_mut() = hook
-                .bodies()
-                .map_or_else(Vec::new, |b| b.states(&scene.borrow()));
+            *bodies.borrow_mut() = states(hook);
             if let Some(each) = each.as_mut() {
                 each(&hook.fluid().unwrap().read_particles().unwrap());
             }
@@ -202,21 +201,10 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
                     pe - m * (p.gravity.dot(q.position)) as f64,
                 )
             });
-            let fl = fluid;
-            let r = bodies.borrow().iter().fold(fluid, |(ke, pe), b| {
+            bodies.borrow().iter().fold(fluid, |(ke, pe), b| {
                 let (kb, pb) = body_energy(b, meshes[&b.name], p.gravity);
                 (ke + kb, pe + pb)
-            });
-            if gy < -20.0 {
-                eprintln!(
-                    "DBG fluid ke {:.3} pe {:.3} | ball ke {:.3} pe {:.3}",
-                    fl.0,
-                    fl.1,
-                    r.0 - fl.0,
-                    r.1 - fl.1
-                );
-            }
-            r
+            })
         };
         let start = hook.fluid().unwrap().read_particles().unwrap();
         let (ke0, pe0) = energies(&start);
