@@ -10,10 +10,10 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use onde_engine::fluid::hook::SphHook;
-use onde_engine::fluid::surface::PREPASSES;
 use onde_engine::offscreen::{OFFSCREEN_FORMAT, Offscreen};
 use onde_engine::{Game, Renderer, available_levels, load_level, resolve_level};
 use onde_sph::device;
+use onde_water::PREPASSES;
 
 fn levels() -> Vec<String> {
     std::env::var("ONDE_BENCH_LEVELS")

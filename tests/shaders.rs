@@ -1,14 +1,15 @@
-//! Every `.wgsl` under `shaders/` validates with naga, without a device, and
+//! Every `.wgsl` under a crate's `shaders/` validates with naga, without a device, and
 //! the Rust mirrors of the WGSL structs have naga's layout.
 
 use std::path::{Path, PathBuf};
 
 use onde_engine::fluid::spheres::FluidStyle;
-use onde_engine::fluid::surface::FluidView;
 use onde_engine::render::shaders as render_shaders;
 use onde_engine::render::{CameraUniform, ObjectUniform};
 use onde_sph::gpu_types::{GpuCollider, SimParams, SortParams};
 use onde_sph::shaders::{self, Kernel};
+use onde_water::FluidView;
+use onde_water::shaders as water_shaders;
 
 fn validate(label: &str, source: &str) -> naga::Module {
     let module = naga::front::wgsl::parse_str(source)
@@ -33,27 +34,47 @@ fn wgsl_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// Every shader file in one of the two registries (compute kernels and
-/// render shaders), and every prelude.
-fn registered() -> (Vec<Kernel>, Vec<(&'static str, &'static str)>) {
-    let files = shaders::ALL.iter().chain(render_shaders::ALL).copied();
-    let preludes = shaders::PRELUDES.iter().chain(render_shaders::PRELUDES);
-    (files.collect(), preludes.copied().collect())
+type Registry = (&'static [Kernel], &'static [(&'static str, &'static str)]);
+
+/// Each crate's `shaders/` folder and its registry: the compute kernels,
+/// the engine's render shaders, the water's.
+fn registries() -> [(&'static str, Registry); 3] {
+    [
+        ("crates/sph", (shaders::ALL, shaders::PRELUDES)),
+        (
+            "crates/engine",
+            (render_shaders::ALL, render_shaders::PRELUDES),
+        ),
+        (
+            "crates/water",
+            (water_shaders::ALL, water_shaders::PRELUDES),
+        ),
+    ]
 }
 
 /// Shaders compile with their prelude, shared files stand alone as the
-/// prelude they belong to, and every file under `shaders/` is in a registry:
-/// a file nobody loads is an error.
+/// prelude they belong to, and every file under a crate's `shaders/` is in
+/// its registry: a file nobody loads is an error.
 #[test]
 fn every_wgsl_file_validates() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"));
+    assert!(
+        !workspace.join("shaders").exists(),
+        "shaders live in the crates that compile them"
+    );
+    for (krate, (registry, preludes)) in registries() {
+        check_folder(&workspace.join(krate).join("shaders"), registry, preludes);
+    }
+}
+
+fn check_folder(root: &Path, registry: &[Kernel], preludes: &[(&str, &str)]) {
     let mut files = Vec::new();
-    wgsl_files(&root, &mut files);
-    let (registry, preludes) = registered();
+    wgsl_files(root, &mut files);
     assert_eq!(
         files.len(),
         registry.len() + preludes.len(),
-        "files under shaders/ and registered shaders and preludes differ"
+        "files under {} and registered shaders and preludes differ",
+        root.display()
     );
     for path in files {
         let rel = path
@@ -69,7 +90,7 @@ fn every_wgsl_file_validates() {
             assert_eq!(expected, rel, "pipeline label and file name differ");
             let stages: Vec<naga::ShaderStage> =
                 module.entry_points.iter().map(|e| e.stage).collect();
-            if rel.starts_with("render/") {
+            if rel.starts_with("render/") || rel.starts_with("water/") {
                 assert!(
                     stages.contains(&naga::ShaderStage::Fragment),
                     "{rel}: no fragment entry point"
@@ -236,7 +257,7 @@ fn object_uniform_layout_matches_wgsl() {
 #[test]
 fn fluid_view_layout_matches_wgsl() {
     same_layout!(
-        render_shaders::FLUID_COMMON,
+        water_shaders::COMMON,
         "FluidView",
         FluidView,
         [
@@ -253,7 +274,9 @@ fn fluid_view_layout_matches_wgsl() {
             filter_range,
             particle_volume,
             debug,
-            _pad
+            _pad,
+            sun_dir,
+            sun_color
         ]
     );
 }
@@ -263,12 +286,13 @@ fn fluid_view_layout_matches_wgsl() {
 /// too, and say what they were composed for.
 #[test]
 fn surface_shaders_validate_for_a_multisampled_main_pass() {
-    use onde_engine::fluid::surface::composed_for;
+    use onde_water::composed_for;
     for shader in [
-        render_shaders::FLUID_SPLAT,
-        render_shaders::FLUID_FILTER,
-        render_shaders::FLUID_NORMALS,
-        render_shaders::FLUID_COMPOSITE,
+        water_shaders::SPLAT,
+        water_shaders::FILTER,
+        water_shaders::NORMALS,
+        water_shaders::COMPOSITE,
+        water_shaders::FOAM,
     ] {
         for loads in [true, false] {
             let source = composed_for(&shader, 4, loads);

@@ -11,11 +11,11 @@ use common::gpu;
 use glam::{Vec3, Vec4Swizzles};
 use onde_engine::fluid::controls::Controls;
 use onde_engine::fluid::hook::SphHook;
-use onde_engine::fluid::surface::SurfaceDebug;
 use onde_engine::level::parse_level;
 use onde_engine::offscreen::{OFFSCREEN_FORMAT, render_game};
 use onde_engine::{Game, Level, NoFluid, Renderer};
 use onde_sph::{Fluid, Particle};
+use onde_water::SurfaceDebug;
 
 /// Saves `img` under `$ONDE_TEST_IMAGES/name.png` when that is set, to
 /// look at what a test measured.

@@ -81,39 +81,9 @@ impl Offscreen {
     /// and returns the pixels, sRGB-encoded RGBA.
     pub fn read(&self, device: &wgpu::Device) -> anyhow::Result<image::RgbaImage> {
         let (w, h) = self.size;
-        let pixels = read_rows(device, &self.readback, self.padded_row, w * 4)?;
+        let pixels = onde_gpu::read_rows(device, &self.readback, self.padded_row, w * 4)?;
         image::RgbaImage::from_raw(w, h, pixels).context("image size mismatch")
     }
-}
-
-/// Maps `buffer` (a copy submitted, rows `padded_row` bytes apart), waits,
-/// and returns the first `row_bytes` of each row.
-fn read_rows(
-    device: &wgpu::Device,
-    buffer: &wgpu::Buffer,
-    padded_row: u32,
-    row_bytes: u32,
-) -> anyhow::Result<Vec<u8>> {
-    let slice = buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .context("waiting for the GPU")?;
-    rx.recv().context("read-back channel closed")??;
-    let mut out = Vec::new();
-    {
-        let data = slice
-            .get_mapped_range()
-            .context("mapping the read-back buffer")?;
-        for row in data.chunks_exact(padded_row as usize) {
-            out.extend_from_slice(&row[..row_bytes as usize]);
-        }
-    }
-    buffer.unmap();
-    Ok(out)
 }
 
 /// Copies `texture` (mip 0, one layer, `texel` bytes per texel) out and
@@ -124,30 +94,7 @@ pub fn read_texture(
     texture: &wgpu::Texture,
     texel: u32,
 ) -> anyhow::Result<Vec<u8>> {
-    let (w, h) = (texture.width(), texture.height());
-    let row = (w * texel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-        * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("offscreen::texture read-back"),
-        size: row as u64 * h as u64,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&Default::default());
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(row),
-                rows_per_image: Some(h),
-            },
-        },
-        texture.size(),
-    );
-    queue.submit([encoder.finish()]);
-    read_rows(device, &buffer, row, w * texel)
+    Ok(onde_gpu::read_texture(device, queue, texture, texel)?)
 }
 
 /// Renders `frames` frames of `game` at 1/60 s each into a `size` texture

@@ -9,10 +9,10 @@ use std::sync::{Arc, Mutex};
 
 use glam::Vec3;
 
-use crate::bindings::{self, storage};
-use crate::fluid::colliders_entry;
+use onde_gpu::bindings::{self, storage};
+
+use crate::layout::{self, COLLIDERS_BINDING, colliders_entry};
 use crate::shaders::{self, compute_pipeline, compute_pipeline_with};
-use crate::validate::COLLIDERS_BINDING;
 use crate::{MAX_COLLIDERS, Solver};
 
 /// Workgroups per body of `sph::body_forces` (`BODY_GROUPS` in its shader).
@@ -122,11 +122,11 @@ impl BodyCoupling {
             (17, &partials),
             (18, &impulses),
         ];
-        let mut entries: Vec<_> = bindings::sim_params_entries().into();
+        let mut entries: Vec<_> = layout::sim_params_entries().into();
         entries.extend(stored.iter().map(|(b, _)| storage(*b, false)));
         entries.push(colliders_entry());
         let layout = bindings::layout(device, "sph::bodies", &entries);
-        let mut resources: Vec<_> = bindings::sim_params_resources(inputs.params).into();
+        let mut resources: Vec<_> = layout::sim_params_resources(inputs.params).into();
         resources.push(wgpu::BindGroupEntry {
             binding: COLLIDERS_BINDING,
             resource: inputs.colliders.as_entire_binding(),
@@ -188,7 +188,7 @@ impl BodyCoupling {
             label: Some("sph::body_forces"),
             timestamp_writes,
         });
-        pass.set_bind_group(0, &self.group, &bindings::sim_params_offsets(offset));
+        pass.set_bind_group(0, &self.group, &layout::sim_params_offsets(offset));
         pass.set_pipeline(&self.forces);
         pass.dispatch_workgroups(BODY_GROUPS, bodies, 1);
         pass.set_pipeline(&self.sum);

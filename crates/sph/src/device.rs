@@ -114,16 +114,17 @@ pub fn best_adapter(instance: &wgpu::Instance, backends: wgpu::Backends) -> Opti
 
 /// Features Onde uses when present: GPU timestamps for the stage timings.
 pub fn wanted_features(adapter: &wgpu::Adapter) -> wgpu::Features {
-    adapter.features() & wgpu::Features::TIMESTAMP_QUERY
+    crate::required_features() | crate::optional_features(adapter)
 }
 
-/// Opens a device with everything the adapter allows (wgpu's defaults are
-/// below what the fluid needs: 12 storage buffers per stage, large buffers).
+/// Opens a device with the fluid's [`crate::required_limits`] (wgpu's
+/// defaults are below what it needs: 15 storage buffers per stage, large
+/// buffers).
 pub fn open_device(adapter: &wgpu::Adapter) -> Result<(wgpu::Device, wgpu::Queue), FluidError> {
     let desc = wgpu::DeviceDescriptor {
         label: Some("onde"),
         required_features: wanted_features(adapter),
-        required_limits: adapter.limits(),
+        required_limits: crate::required_limits(adapter),
         experimental_features: wgpu::ExperimentalFeatures::disabled(),
         memory_hints: wgpu::MemoryHints::Performance,
         trace: wgpu::Trace::Off,

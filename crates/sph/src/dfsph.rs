@@ -2,14 +2,14 @@
 //! lists, density and the factor α, the divergence-free and constant-density
 //! solves with their GPU-side stopping rule, viscosity and integration. The
 //! frame's passes are recorded by [`crate::Fluid`]; the CPU twin is
-//! [`crate::cpu_dfsph`].
+//! [`crate::cpu::dfsph`].
 
-use crate::bindings;
 use crate::fluid::gather::{Gather, Writes};
 use crate::gpu_types::MAX_NEIGHBOURS;
 use crate::shaders::{self, compute_pipeline, compute_pipeline_with};
 use crate::solver_stats::{SolverStats, StatsReadback};
 use crate::{FluidParams, Particle};
+use onde_gpu::bindings;
 
 pub(crate) struct DfsphPipelines {
     pub neighbours: wgpu::ComputePipeline,
@@ -49,10 +49,7 @@ impl DfsphPipelines {
             neighbours: plain(Writes::Neighbours, &shaders::NEIGHBOURS),
             density: plain(Writes::Warm, &shaders::DF_DENSITY),
             warm_start: per_solve(Writes::Velocity, true, &shaders::DF_WARM_START),
-            error: [
-                plain(Writes::Kappa, &shaders::DF_DIVERGENCE_ERROR),
-                plain(Writes::Kappa, &shaders::DF_DENSITY_ERROR),
-            ],
+            error: per_solve(Writes::Kappa, false, &shaders::DF_SOLVER_ERROR),
             check: per_solve(Writes::Nothing, true, &shaders::DF_SOLVER_CHECK),
             pressure_solve: per_solve(Writes::Velocity, false, &shaders::DF_PRESSURE_SOLVE),
             viscosity: plain(Writes::Nothing, &shaders::DF_VISCOSITY),

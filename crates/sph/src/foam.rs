@@ -9,8 +9,10 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
+use onde_gpu::bindings::{self, storage};
+
 use crate::FluidError;
-use crate::bindings::{self, storage};
+use crate::layout;
 use crate::shaders::{self, compute_pipeline};
 
 /// How diffuse particles are born, move and die.
@@ -252,7 +254,7 @@ impl Foam {
             (22, &velocities),
             (23, &head),
         ];
-        let mut entries: Vec<_> = bindings::sim_params_entries().into();
+        let mut entries: Vec<_> = layout::sim_params_entries().into();
         entries.push(bindings::uniform(
             20,
             wgpu::ShaderStages::COMPUTE,
@@ -261,7 +263,7 @@ impl Foam {
         ));
         entries.extend(stored.iter().map(|(b, _)| storage(*b, false)));
         let layout = bindings::layout(device, "sph::foam", &entries);
-        let mut resources: Vec<_> = bindings::sim_params_resources(inputs.params).into();
+        let mut resources: Vec<_> = layout::sim_params_resources(inputs.params).into();
         resources.push(wgpu::BindGroupEntry {
             binding: 20,
             resource: uniform.as_entire_binding(),
@@ -312,7 +314,7 @@ impl Foam {
             label: Some("sph::foam"),
             timestamp_writes: None,
         });
-        pass.set_bind_group(0, &self.group, &bindings::sim_params_offsets(offset));
+        pass.set_bind_group(0, &self.group, &layout::sim_params_offsets(offset));
         pass.set_pipeline(&self.advect);
         let (x, y) = groups(fp.capacity);
         pass.dispatch_workgroups(x, y, 1);

@@ -5,10 +5,9 @@
 //! One step, for each sub-step: hash → sort → ranges → reorder → density →
 //! forces → integrate (see `ARCHITECTURE.md`).
 
-pub mod bindings;
 pub mod bodies;
+mod contract;
 pub mod cpu;
-pub mod cpu_dfsph;
 pub mod device;
 mod dfsph;
 mod error;
@@ -17,6 +16,7 @@ mod fluid;
 pub mod foam;
 pub mod gpu_types;
 pub mod kernel;
+mod layout;
 pub mod output;
 mod params;
 mod particle;
@@ -26,10 +26,10 @@ pub mod shaders;
 pub mod solver_stats;
 pub mod sort;
 mod stage;
-pub mod timing;
 mod validate;
 
 pub use bodies::{BodyForces, BodyImpulse};
+pub use contract::{minimum_limits, optional_features, required_features, required_limits};
 pub use error::FluidError;
 pub use fluid::{
     DebugState, Fluid, RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, StepReport, WCSPH_COAST,

@@ -10,35 +10,5 @@ pub fn read_buffer<T: bytemuck::Pod>(
     queue: &wgpu::Queue,
     buffer: &wgpu::Buffer,
 ) -> Result<Vec<T>, FluidError> {
-    let size = buffer.size();
-    let staging = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("read-back"),
-        size,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("read-back"),
-    });
-    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
-    queue.submit([encoder.finish()]);
-    let (tx, rx) = std::sync::mpsc::channel();
-    staging.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| FluidError::ReadBack(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| FluidError::ReadBack(e.to_string()))?
-        .map_err(|e| FluidError::ReadBack(e.to_string()))?;
-    let data = {
-        let view = staging
-            .slice(..)
-            .get_mapped_range()
-            .map_err(|e| FluidError::ReadBack(e.to_string()))?;
-        bytemuck::cast_slice(&view).to_vec()
-    };
-    staging.unmap();
-    Ok(data)
+    onde_gpu::read_buffer(device, queue, buffer).map_err(|e| FluidError::ReadBack(e.0))
 }

@@ -1,35 +1,10 @@
 //! The WGSL sources, one kernel per file, each composed with the shared
 //! file it needs. File name = pipeline label: `sph::density` lives in
-//! `shaders/sph/density.wgsl`.
+//! `crates/sph/shaders/sph/density.wgsl`.
 
-/// The text of a file under the workspace's `shaders/` folder, for any of
-/// its crates (each lies two folders below the workspace root).
-#[macro_export]
-macro_rules! wgsl {
-    ($path:literal) => {
-        include_str!(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../shaders/",
-            $path
-        ))
-    };
-}
+use onde_gpu::{shader_file as kernel, wgsl as shader};
 
-/// A [`Kernel`]: the shader file `$file` under `shaders/`, labelled `$label`,
-/// compiled after `$prelude`.
-#[macro_export]
-macro_rules! shader_file {
-    ($label:literal, $file:literal, $prelude:expr) => {
-        $crate::shaders::Kernel {
-            label: $label,
-            file: $file,
-            prelude: $prelude,
-            source: $crate::wgsl!($file),
-        }
-    };
-}
-
-use crate::{shader_file as kernel, wgsl as shader};
+pub use onde_gpu::Kernel;
 
 pub const SPH_COMMON: &str = shader!("sph/common.wgsl");
 pub const SORT_COMMON: &str = shader!("sort/common.wgsl");
@@ -53,32 +28,6 @@ pub const PRELUDES: &[(&str, &str)] = &[
     ("dfsph/common.wgsl", DFSPH_COMMON),
 ];
 
-/// A shader file: its pipeline label, its file under `shaders/`, the shared
-/// prelude it is compiled with, and its own source. The compute kernels are
-/// below; the engine's render shaders use the same type
-/// (`onde_engine::render::shaders`).
-#[derive(Clone, Copy, Debug)]
-pub struct Kernel {
-    pub label: &'static str,
-    pub file: &'static str,
-    pub prelude: &'static str,
-    pub source: &'static str,
-}
-
-impl Kernel {
-    pub fn composed(&self) -> String {
-        format!("{}\n{}", self.prelude, self.source)
-    }
-
-    /// The composed source as a shader module labelled like its pipeline.
-    pub fn module(&self, device: &wgpu::Device) -> wgpu::ShaderModule {
-        device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(self.label),
-            source: wgpu::ShaderSource::Wgsl(self.composed().into()),
-        })
-    }
-}
-
 pub const HASH: Kernel = kernel!("sph::hash", "sph/hash.wgsl", SPH_COMMON);
 pub const RANGES: Kernel = kernel!("sph::ranges", "sph/ranges.wgsl", SPH_COMMON);
 pub const REORDER: Kernel = kernel!("sph::reorder", "sph/reorder.wgsl", SPH_COMMON);
@@ -89,14 +38,10 @@ pub const NEIGHBOURS: Kernel = kernel!("sph::neighbours", "sph/neighbours.wgsl",
 pub const DF_DENSITY: Kernel = kernel!("dfsph::density", "dfsph/density.wgsl", DFSPH_COMMON);
 pub const DF_WARM_START: Kernel =
     kernel!("dfsph::warm_start", "dfsph/warm_start.wgsl", DFSPH_COMMON);
-pub const DF_DIVERGENCE_ERROR: Kernel = kernel!(
-    "dfsph::divergence_error",
-    "dfsph/divergence_error.wgsl",
-    DFSPH_COMMON
-);
-pub const DF_DENSITY_ERROR: Kernel = kernel!(
-    "dfsph::density_error",
-    "dfsph/density_error.wgsl",
+/// Both solves' error pass, `override SOLVER` 0 (divergence) or 1 (density).
+pub const DF_SOLVER_ERROR: Kernel = kernel!(
+    "dfsph::solver_error",
+    "dfsph/solver_error.wgsl",
     DFSPH_COMMON
 );
 pub const DF_SOLVER_CHECK: Kernel = kernel!(
@@ -130,8 +75,7 @@ pub const ALL: &[Kernel] = &[
     NEIGHBOURS,
     DF_DENSITY,
     DF_WARM_START,
-    DF_DIVERGENCE_ERROR,
-    DF_DENSITY_ERROR,
+    DF_SOLVER_ERROR,
     DF_SOLVER_CHECK,
     DF_PRESSURE_SOLVE,
     DF_VISCOSITY,

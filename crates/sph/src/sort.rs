@@ -4,9 +4,9 @@
 //! output offsets, `sort::scatter` writes each pair to its slot. Nothing
 //! depends on the subgroup size or on workgroups waiting for each other.
 
-use crate::bindings::{self, storage};
 use crate::gpu_types::SortParams;
 use crate::shaders::{self, compute_pipeline};
+use onde_gpu::bindings::{self, storage};
 
 const TILE: u32 = 1024;
 const RADIX: u32 = 16;

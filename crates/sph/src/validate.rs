@@ -6,25 +6,11 @@ use glam::Vec3;
 
 use crate::fluid::gather::{GATHER_WIDTH, SAMPLED, WRITTEN, max_rows};
 use crate::gpu_types::MAX_NEIGHBOURS;
+use crate::layout::STORAGE_PER_STAGE;
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_COLLIDERS, Particle, Pointer, Solver,
     sort,
 };
-
-/// Buffers bound at 1..=14 by the sph and dfsph passes
-/// (`shaders/sph/common.wgsl`, `shaders/dfsph/common.wgsl`): storage but for
-/// the colliders, a uniform array.
-pub(crate) const BUFFER_BINDINGS: u32 = 14;
-/// The colliders' binding: a uniform, which keeps the storage buffers of the
-/// solver's control passes (the buffers, `steer` and their own) at 15,
-/// within OpenGL's 16.
-pub(crate) const COLLIDERS_BINDING: u32 = 11;
-/// Where every kernel also finds its sub-step's parameter block, as
-/// read-only storage (`steer` in `shaders/sph/common.wgsl`).
-pub(crate) const STEER_BINDING: u32 = BUFFER_BINDINGS + 1;
-/// Storage buffers a solver control pass sees: the buffers but the
-/// colliders, `steer`, and its indirect arguments.
-const STORAGE_PER_STAGE: u64 = BUFFER_BINDINGS as u64 - 1 + 1 + 1;
 
 /// Checks the input particles: finite and inside the container.
 pub(crate) fn validate_particles(
@@ -164,6 +150,7 @@ pub(crate) fn check_device(
     if count > max {
         return Err(FluidError::TooManyParticles { count, max });
     }
+    crate::contract::check_minimum(limits, params.solver)?;
     check_limit(
         "max_storage_buffers_per_shader_stage",
         STORAGE_PER_STAGE,

@@ -60,8 +60,8 @@ pub struct FrameTimes {
     /// GPU time of the engine's main render pass (entities, or spheres).
     pub render_gpu_ms: Option<f32>,
     /// GPU time of the water surface's prepasses, per
-    /// [`super::surface::PREPASSES`].
-    pub surface_gpu_ms: Option<[f32; super::surface::PREPASSES.len()]>,
+    /// [`onde_water::PREPASSES`].
+    pub surface_gpu_ms: Option<[f32; onde_water::PREPASSES.len()]>,
     /// GPU time of the see-through pass (the water's composite).
     pub see_through_gpu_ms: Option<f32>,
     pub report: StepReport,

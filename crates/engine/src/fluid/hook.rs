@@ -10,12 +10,12 @@ use super::build::build_fluid;
 use super::controls::{Controls, FrameTimes};
 use super::panel::{PanelInput, panel};
 use super::spheres::{FluidStyle, SpheresRenderer};
-use super::surface::{SurfaceRenderer, SurfaceStyle};
 use crate::bodies::{Bodies, advance_bodies};
 use crate::hook::{FluidHook, FrameInput, InteractionState, Mode};
 use crate::level::Level;
 use crate::render::{Backdrop, FrameContext, Renderer};
 use crate::scene::Scene;
+use onde_water::{Particles, SceneTextures, WaterConfig, WaterRenderer, WaterStyle, WaterView};
 
 /// The longest frame the fluid takes as one: after a stall (a window drag,
 /// a level load) it does not try to catch up.
@@ -28,7 +28,7 @@ pub struct SphHook {
     device: Option<wgpu::Device>,
     queue: Option<wgpu::Queue>,
     spheres: Option<SpheresRenderer>,
-    surface: Option<SurfaceRenderer>,
+    surface: Option<WaterRenderer>,
     fluid: Option<Fluid>,
     level: Option<Level>,
     colliders: Vec<onde_sph::Collider>,
@@ -95,12 +95,12 @@ impl SphHook {
     }
 
     /// The water surface's renderer, once [`FluidHook::init`] ran.
-    pub fn surface(&self) -> Option<&SurfaceRenderer> {
+    pub fn surface(&self) -> Option<&WaterRenderer> {
         self.surface.as_ref()
     }
 
     /// As [`SphHook::surface`], to change its settings.
-    pub fn surface_mut(&mut self) -> Option<&mut SurfaceRenderer> {
+    pub fn surface_mut(&mut self) -> Option<&mut WaterRenderer> {
         self.surface.as_mut()
     }
 
@@ -263,15 +263,18 @@ impl FluidHook for SphHook {
             renderer.color_format(),
             renderer.sample_count(),
         ));
-        let software = device.adapter_info().device_type == wgpu::DeviceType::Cpu;
-        self.surface = Some(SurfaceRenderer::new(
-            device,
-            queue,
-            renderer.camera_layout(),
-            renderer.color_format(),
-            renderer.sample_count(),
-            software,
-        ));
+        let mut config = WaterConfig::new(renderer.color_format(), crate::render::DEPTH_FORMAT)
+            .scaled_for(device);
+        config.scene_samples = renderer.sample_count();
+        // ONDE_SURFACE_SCALE overrides, as ONDE_RENDER_SCALE does the scene's
+        if let Some(scale) = std::env::var("ONDE_SURFACE_SCALE")
+            .ok()
+            .and_then(|v| v.parse::<f32>().ok())
+            .filter(|v| v.is_finite())
+        {
+            config.scale = scale.clamp(0.25, 1.0);
+        }
+        self.surface = Some(WaterRenderer::new(device, queue, &config));
     }
 
     fn on_level_loaded(
@@ -322,24 +325,29 @@ impl FluidHook for SphHook {
             return;
         };
         let p = fluid.params();
+        let c = ctx.camera_uniform;
+        let view = WaterView {
+            view: glam::Mat4::from_cols_array_2d(&c.view),
+            proj: glam::Mat4::from_cols_array_2d(&c.proj),
+            sun_dir: glam::Vec4::from(c.sun_dir).truncate(),
+            sun_color: glam::Vec4::from(c.sun_color).truncate(),
+            ambient: c.sun_color[3],
+        };
+        let style = WaterStyle {
+            mode: self.controls.color_mode as u32,
+            ..WaterStyle::water(p.particle_spacing, p.rest_density)
+        };
+        let particles = Particles {
+            positions: fluid.positions_buffer(),
+            velocities: fluid.velocities_buffer(),
+            count: fluid.len() as u32,
+        };
+        let scene = SceneTextures {
+            color: backdrop.color,
+            depth: backdrop.depth,
+        };
         surface.prepare(
-            device,
-            queue,
-            encoder,
-            ctx.camera,
-            ctx.size,
-            SurfaceStyle {
-                radius: 0.8 * p.particle_spacing,
-                mode: self.controls.color_mode as u32,
-                rest_density: p.rest_density,
-                particle_volume: p.particle_spacing.powi(3),
-            },
-            (
-                fluid.positions_buffer(),
-                fluid.velocities_buffer(),
-                fluid.len() as u32,
-            ),
-            backdrop,
+            device, queue, encoder, &view, ctx.size, style, particles, scene,
         );
     }
 
@@ -351,10 +359,15 @@ impl FluidHook for SphHook {
         Some(self)
     }
 
-    fn draw_see_through(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
+    fn draw_see_through(&self, pass: &mut wgpu::RenderPass<'_>, _ctx: &FrameContext) {
         if let Some(surface) = &self.surface {
             let foam = self.fluid.as_ref().and_then(|f| f.foam_buffers());
-            surface.draw(pass, ctx.camera_bind_group, foam);
+            let foam = foam.map(|(positions, velocities, count)| Particles {
+                positions,
+                velocities,
+                count,
+            });
+            surface.draw(pass, foam);
         }
     }
 

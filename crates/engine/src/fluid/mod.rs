@@ -1,7 +1,7 @@
 //! The SPH fluid inside the game: built from each level ([`build`]),
 //! stepped and drawn by the hook ([`hook::SphHook`]), tuned from its panel
-//! ([`panel`]), drawn as a screen-space water surface ([`surface`]) or as
-//! lit spheres ([`spheres`]).
+//! ([`panel`]), drawn as a screen-space water surface (`onde_water`, as any
+//! embedder draws it) or as lit spheres ([`spheres`]).
 
 pub mod build;
 pub mod color;
@@ -9,7 +9,6 @@ pub mod controls;
 pub mod hook;
 mod panel;
 pub mod spheres;
-pub mod surface;
 
 pub use build::{SizeOptions, build_fluid, level_fluid};
 pub use color::ColorMode;

@@ -141,12 +141,7 @@ fn contents(
                     let mut render: Vec<(&str, f32)> = Vec::new();
                     render.extend(t.render_gpu_ms.map(|ms| ("render::main pass", ms)));
                     if let Some(s) = &t.surface_gpu_ms {
-                        render.extend(
-                            super::surface::PREPASSES
-                                .iter()
-                                .copied()
-                                .zip(s.iter().copied()),
-                        );
+                        render.extend(onde_water::PREPASSES.iter().copied().zip(s.iter().copied()));
                     }
                     render.extend(
                         t.see_through_gpu_ms

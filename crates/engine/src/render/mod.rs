@@ -21,7 +21,7 @@ pub mod shaders;
 pub mod uniforms;
 
 use glam::Vec4;
-use onde_sph::bindings;
+use onde_gpu::bindings;
 
 use crate::camera::Camera;
 use crate::level::MeshKind;
@@ -134,9 +134,9 @@ pub struct Renderer {
     pub show_fluid_blocks: bool,
     pub fluid_block_color: Vec4,
     /// GPU time of the main pass, where the adapter has timestamps.
-    timer: Option<onde_sph::timing::PassTimer>,
+    timer: Option<onde_gpu::PassTimer>,
     /// GPU time of the see-through pass.
-    see_through_timer: Option<onde_sph::timing::PassTimer>,
+    see_through_timer: Option<onde_gpu::PassTimer>,
     generation: u64,
 }
 
@@ -221,8 +221,8 @@ impl Renderer {
             container_color: Vec4::new(0.75, 0.9, 1.0, 1.0),
             show_fluid_blocks: true,
             fluid_block_color: Vec4::new(0.1, 0.45, 1.0, 1.0),
-            timer: onde_sph::timing::PassTimer::new(device, queue, 1, "render::timestamps"),
-            see_through_timer: onde_sph::timing::PassTimer::new(
+            timer: onde_gpu::PassTimer::new(device, queue, 1, "render::timestamps"),
+            see_through_timer: onde_gpu::PassTimer::new(
                 device,
                 queue,
                 1,

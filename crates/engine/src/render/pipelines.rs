@@ -35,10 +35,10 @@ impl ScenePipelines {
         let sky_module = shaders::SKY.module(device);
         let lines_module = shaders::LINES.module(device);
         let backdrop_module = shaders::BACKDROP.module(device);
-        let backdrop_layout = onde_sph::bindings::layout(
+        let backdrop_layout = onde_gpu::bindings::layout(
             device,
             "render::backdrop",
-            &[onde_sph::bindings::texture(0)],
+            &[onde_gpu::bindings::texture(0)],
         );
         let line_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
         let spec = |label, module, groups, buffers, primitive, depth| PipelineSpec {

@@ -5,7 +5,7 @@
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
-use crate::cpu_dfsph::{self, Lists, Pass, SolveReport};
+use self::dfsph::{Lists, Pass, SolveReport};
 use crate::dfsph::recorded_iterations;
 use crate::gpu_types::MAX_NEIGHBOURS;
 use crate::gpu_types::{GpuCollider, SimParams};
@@ -221,7 +221,7 @@ impl CpuFluid {
             start: &start,
             pos: &pos,
         };
-        let data = cpu_dfsph::neighbours(&grid, MAX_NEIGHBOURS);
+        let data = dfsph::neighbours(&grid, MAX_NEIGHBOURS);
         let pass = Pass {
             sp,
             pos: &pos,
@@ -240,7 +240,7 @@ impl CpuFluid {
             let rho = state[i][0];
             let pressure = (kappa_div[i] + kappa_dens[i]) * rho * rho;
             state[i][1] = pressure;
-            let (p, v) = cpu_dfsph::integrate(sp, colliders, pos[i].truncate(), vel[i]);
+            let (p, v) = dfsph::integrate(sp, colliders, pos[i].truncate(), vel[i]);
             self.pos[id] = p.extend(rho);
             self.vel[id] = v.extend(pressure);
             self.warm[id] = [kappa_div[i], kappa_dens[i]];
@@ -303,6 +303,7 @@ impl CpuFluid {
 }
 
 mod bodies;
+pub mod dfsph;
 pub mod foam;
 mod grid;
 mod passes;

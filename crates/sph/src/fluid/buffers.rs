@@ -5,30 +5,17 @@
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
-use crate::bindings::{self, storage};
-use crate::gpu_types::GpuCollider;
+use onde_gpu::bindings::{self, storage};
+
+use crate::layout::{self, BUFFER_BINDINGS, COLLIDERS_BINDING, COLLIDERS_BYTES, colliders_entry};
 use crate::solver_stats::HEAD_BYTES;
-use crate::validate::{BUFFER_BINDINGS, COLLIDERS_BINDING};
-use crate::{DerivedParams, MAX_COLLIDERS, MAX_SUBSTEPS, Particle};
+use crate::{DerivedParams, MAX_SUBSTEPS, Particle};
 
 /// Bytes between the sub-steps' uniform blocks (the dynamic-offset
 /// alignment every adapter guarantees).
 pub(crate) const SLOT: u64 = 256;
 /// Threads per workgroup of the particle passes.
 pub(crate) const WG: u32 = 64;
-
-/// The colliders' uniform array (`MAX_COLLIDERS` in `shaders/sph/common.wgsl`).
-pub(crate) const COLLIDERS_BYTES: u64 = (size_of::<GpuCollider>() * MAX_COLLIDERS) as u64;
-
-/// The colliders' layout entry, shared by every pass that reads them.
-pub(crate) fn colliders_entry() -> wgpu::BindGroupLayoutEntry {
-    bindings::uniform(
-        COLLIDERS_BINDING,
-        wgpu::ShaderStages::COMPUTE,
-        false,
-        COLLIDERS_BYTES,
-    )
-}
 
 pub(crate) struct Buffers {
     pub params: wgpu::Buffer,
@@ -91,7 +78,7 @@ impl Buffers {
         let per_particle = |bytes: u64| if dfsph { bytes * n } else { 16 };
         let cells = derived.num_cells() as u64;
         Self {
-            params: bindings::params_buffer(device, "sph::params", SLOT * MAX_SUBSTEPS as u64),
+            params: layout::params_buffer(device, "sph::params", SLOT * MAX_SUBSTEPS as u64),
             positions: init(
                 "sph::positions",
                 &vec4s(particles.iter().map(|p| (p.position, 0.0))),
@@ -124,7 +111,7 @@ impl Buffers {
     /// at binding 0 (dynamic offset), then the storage buffers in the order
     /// of `shaders/sph/common.wgsl`.
     pub fn bind(&self, device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::BindGroup) {
-        let [params, steer] = bindings::sim_params_entries();
+        let [params, steer] = layout::sim_params_entries();
         let entries: Vec<_> = std::iter::once(params)
             .chain((1..=BUFFER_BINDINGS).map(|b| match b {
                 COLLIDERS_BINDING => colliders_entry(),
@@ -150,7 +137,7 @@ impl Buffers {
             &self.solver,
         ];
         debug_assert_eq!(storage_buffers.len(), BUFFER_BINDINGS as usize);
-        let mut resources: Vec<_> = bindings::sim_params_resources(&self.params).into();
+        let mut resources: Vec<_> = layout::sim_params_resources(&self.params).into();
         resources.extend(
             (1..)
                 .zip(storage_buffers)

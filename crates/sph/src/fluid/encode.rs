@@ -4,8 +4,9 @@
 use super::Fluid;
 use super::buffers::WG;
 use super::gather::Writes;
+use crate::Stage;
 use crate::dfsph::Dfsph;
-use crate::{Stage, bindings};
+use crate::layout;
 
 /// The dispatch limit per dimension: longer dispatches wrap into y.
 const MAX_GROUPS_X: u32 = 65535;
@@ -63,7 +64,7 @@ impl Fluid {
             timestamp_writes: self.timestamps(timed, stage),
         });
         pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &self.bind_group, &bindings::sim_params_offsets(offset));
+        pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
         if let Some(group) = gather {
             pass.set_bind_group(1, group, &[]);
         }
@@ -141,7 +142,7 @@ impl Fluid {
         // group 2, the arguments, only in the layouts of the passes that
         // set them: an indirect dispatch must not also bind them as storage
         let gather = |w| d.gather.group(w);
-        pass.set_bind_group(0, &self.bind_group, &bindings::sim_params_offsets(offset));
+        pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
         pass.set_bind_group(2, &d.ctl_group, &[]);
         pass.set_bind_group(1, gather(Writes::Velocity), &[]);
         pass.set_pipeline(&dp.warm_start[solve]);

@@ -13,7 +13,7 @@
 //! one layout and group per texture a kernel writes ([`Writes`]): that one as
 //! a write-only storage texture at its `out` binding, the others sampled.
 
-use crate::bindings;
+use onde_gpu::bindings;
 
 /// Texels a row (`GATHER_WIDTH` in `shaders/dfsph/common.wgsl`).
 pub(crate) const GATHER_WIDTH: u32 = 8192;

@@ -10,7 +10,6 @@ mod relax;
 
 use glam::Vec3;
 
-use crate::bindings;
 use crate::bodies::{BodyCoupling, BodyForces, Inputs};
 use crate::dfsph::{Dfsph, recorded_iterations};
 use crate::foam::{self, Foam, FoamParams, FoamSettings};
@@ -19,7 +18,6 @@ use crate::params::substeps;
 use crate::shaders::{self, compute_pipeline};
 use crate::sort::{RadixSort, SortBinding};
 use crate::stage::{DFSPH_STAGES, STAGES, Stage};
-use crate::timing::PassTimer;
 use crate::validate::{
     check_device, num_bodies, validate_colliders, validate_forces, validate_particles,
     validate_pointer,
@@ -28,9 +26,10 @@ use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_SUBSTEPS, Particle, Pointer, Solver,
     SolverStats,
 };
-pub(crate) use buffers::colliders_entry;
 use buffers::{Buffers, SLOT, vec4s};
 pub use debug::DebugState;
+use onde_gpu::PassTimer;
+use onde_gpu::bindings;
 pub use relax::{RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, WCSPH_COAST};
 pub(crate) use relax::{relax_schedule, relax_setup};
 

@@ -1,10 +1,10 @@
-// render/fluid_common.wgsl — the prelude of the screen-space surface's
-// shaders (render::fluid_splat, render::fluid_filter, render::fluid_normals,
-// render::fluid_composite), after render/common.wgsl: their view uniform
-// (`FluidView` in crates/engine/src/fluid/surface.rs, group 0 of all four),
-// the one encoding of a
-// view distance in the surface texture, and how the main pass's depth is
-// read. The Rust side (`composed_for` in crates/engine/src/fluid/surface.rs)
+// water/common.wgsl — the prelude of the screen-space water's shaders
+// (water::splat, water::filter, water::normals, water::composite,
+// water::foam), after onde-gpu's fullscreen.wgsl: their view uniform
+// (`FluidView` in crates/water/src/uniforms.rs, group 0 of all five), the
+// one encoding of a view distance in the surface texture, and how the
+// scene's depth is read. The Rust side (`composed_for` in
+// crates/water/src/pipelines.rs)
 // swaps in `texture_depth_multisampled_2d` where the main pass is
 // multisampled (`textureLoad(t, p, 0)` reads sample or level 0 of either),
 // and, on OpenGL, whose shading language cannot load from a depth texture,
@@ -33,6 +33,8 @@ struct FluidView {
     particle_volume: f32,   // m³: what a particle adds to the thickness
     debug: u32,             // 1: the surface's coverage in white; 2: its thickness, 1 m white
     _pad: f32,
+    sun_dir: vec4<f32>,     // xyz: unit vector towards the sun (world)
+    sun_color: vec4<f32>,   // rgb: sun radiance, w: ambient strength
 }
 
 @group(0) @binding(0) var<uniform> fv: FluidView;

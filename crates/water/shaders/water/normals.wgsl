@@ -1,4 +1,4 @@
-// render::fluid_normals — the filtered surface's view-space normal, from
+// water::normals — the filtered surface's view-space normal, from
 // central differences where both neighbours agree, else from the side whose
 // distance is closer to this one's, so a silhouette's normal comes from the
 // surface, not from the jump to the background. w = 1 where there is fluid, 0 elsewhere, 0.5 on an edge

@@ -1,4 +1,4 @@
-// render::fluid_composite — last pass of the screen-space fluid, full screen
+// water::composite — last pass of the screen-space fluid, full screen
 // at the frame's resolution, in the see-through pass, over the backdrop the
 // renderer copied there: the water, seen through, written with its depth
 // so the pass's depth test (the opaque scene's, read-only) hides it behind
@@ -18,12 +18,11 @@
 // branch reads only uniforms (tests/uniform_branches.rs); && and || would
 // branch, so they are & and | here.
 
-@group(1) @binding(0) var<uniform> camera: Camera;
-@group(2) @binding(0) var surface: texture_2d<f32>;   // filtered distance (two halves), attribute
-@group(2) @binding(1) var normals: texture_2d<f32>;   // view-space normal, w = fluid
-@group(2) @binding(2) var thickness: texture_2d<f32>; // water along the view ray (m)
-@group(2) @binding(3) var backdrop: texture_2d<f32>;  // the opaque scene, resolved
-@group(2) @binding(4) var scene_depth: SceneDepth;
+@group(1) @binding(0) var surface: texture_2d<f32>;   // filtered distance (two halves), attribute
+@group(1) @binding(1) var normals: texture_2d<f32>;   // view-space normal, w = fluid
+@group(1) @binding(2) var thickness: texture_2d<f32>; // water along the view ray (m)
+@group(1) @binding(3) var backdrop: texture_2d<f32>;  // the opaque scene, resolved
+@group(1) @binding(4) var scene_depth: SceneDepth;
 
 fn density_tint(e: f32) -> vec3<f32> {
     let x = clamp(e / 0.03, -1.0, 1.0);
@@ -35,7 +34,7 @@ fn density_tint(e: f32) -> vec3<f32> {
 
 // the frame's pixel and NDC depth of view-space point v
 fn project(v: vec3<f32>) -> vec3<f32> {
-    let c = camera.proj * vec4<f32>(v, 1.0);
+    let c = fv.proj * vec4<f32>(v, 1.0);
     let ndc = c.xyz / c.w;
     let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
     return vec3<f32>(uv * fv.target_size.xy, ndc.z);
@@ -135,20 +134,20 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> Out {
     let tint = density_tint(select(shade, 0.06 * clamp(shade, 0.0, 1.0) - 0.03, fv.mode == 3u));
     scatter = select(select(water, tint, tinted), scatter, fv.mode == 0u);
     sigma = select(select(fv.absorption.xyz, vec3<f32>(12.0), tinted), sigma, fv.mode == 0u);
-    let l = normalize((camera.view * vec4<f32>(camera.sun_dir.xyz, 0.0)).xyz);
-    let ambient = camera.sun_color.w;
+    let l = normalize((fv.view * vec4<f32>(fv.sun_dir.xyz, 0.0)).xyz);
+    let ambient = fv.sun_color.w;
     let lit = ambient + (1.0 - ambient) * (0.5 + 0.5 * max(dot(n, l), 0.0));
     let transmitted = exp(-sigma * depth_through);
     var color = seen * transmitted + scatter * lit * (1.0 - transmitted);
     // reflection of a sky gradient, weighted by Schlick's Fresnel (water F0 = 0.02)
     let r = reflect(-v, n);
-    let r_world = (transpose(camera.view) * vec4<f32>(r, 0.0)).xyz;
+    let r_world = (transpose(fv.view) * vec4<f32>(r, 0.0)).xyz;
     let sky = mix(vec3<f32>(0.75, 0.82, 0.9), vec3<f32>(0.35, 0.55, 0.85), clamp(r_world.y, 0.0, 1.0));
     // on an edge the normal is a guess: reflect and glint less there
     let fresnel = (0.02 + 0.98 * pow(1.0 - max(dot(n, v), 0.0), 5.0)) * mix(0.3, 1.0, trust);
     color = mix(color, sky, fresnel);
     let h = normalize(l + v);
-    color += pow(max(dot(n, h), 0.0), 200.0) * 1.5 * trust * camera.sun_color.rgb;
+    color += pow(max(dot(n, h), 0.0), 200.0) * 1.5 * trust * fv.sun_color.rgb;
     // debug views: 1 the coverage, 2 the thickness (1 m = white)
     let debug_color = select(vec3<f32>(depth_through), vec3<f32>(select(0.0, 1.0, coverage >= 0.5)), coverage_view);
     let debug_view = (fv.debug == 1u) | (fv.debug == 2u);

@@ -1,4 +1,4 @@
-// render::fluid_splat — first pass of the screen-space fluid: each particle
+// water::splat — first pass of the screen-space fluid: each particle
 // as a camera-facing sphere impostor. `fs_depth` keeps the nearest sphere's
 // view distance and a shading attribute (speed, density error or pressure)
 // per pixel; `fs_thickness` adds up how much water each pixel looks through.
@@ -58,7 +58,7 @@ fn hidden(v: vec3<f32>, frag: vec2<f32>) -> bool {
 }
 
 struct DepthOut {
-    // view distance (m) (see encode_surface in render/fluid_common.wgsl), attribute
+    // view distance (m) (see encode_surface in water/common.wgsl), attribute
     @location(0) value: vec4<f32>,
     @builtin(frag_depth) depth: f32,
 }

@@ -1,4 +1,4 @@
-// render::fluid_filter — the narrow-range filter of Truong & Yuksel (I3D
+// water::filter — the narrow-range filter of Truong & Yuksel (I3D
 // 2018) on the splatted view distance: a 2-D Gaussian whose radius is in
 // world units, projected at each pixel's distance, that averages only
 // depths within a narrow range of the centre's. A sample farther than the

@@ -1,6 +1,6 @@
 //! Bind-group-layout entries and bind groups, written once for every
-//! pipeline of the workspace: the simulation's compute passes and the
-//! engine's render passes. Bindings are numbered in the order given, from 0.
+//! pipeline of Onde: the simulation's compute passes and the renderers'
+//! passes. Bindings are numbered in the order given, from 0.
 
 /// A uniform buffer of `size` bytes; `dynamic`: bound at a dynamic offset.
 pub fn uniform(
@@ -33,55 +33,6 @@ pub fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
         },
         count: None,
     }
-}
-
-/// The sub-step's parameter block bound again as read-only storage at a
-/// dynamic offset (`steer` in `shaders/sph/common.wgsl`): kernels read the
-/// values that steer their control flow from it, not from the uniform.
-pub fn steer(binding: u32, size: u64) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only: true },
-            has_dynamic_offset: true,
-            min_binding_size: wgpu::BufferSize::new(size),
-        },
-        count: None,
-    }
-}
-
-/// The sub-step's parameter block, bound twice at the same slot of
-/// `buffer`: the uniform at binding 0 and `steer` at `STEER_BINDING` (see
-/// [`steer`]). Layout entries, in that order.
-pub(crate) fn sim_params_entries() -> [wgpu::BindGroupLayoutEntry; 2] {
-    let size = size_of::<crate::gpu_types::SimParams>() as u64;
-    [
-        uniform(0, wgpu::ShaderStages::COMPUTE, true, size),
-        steer(crate::validate::STEER_BINDING, size),
-    ]
-}
-
-/// The bind group entries of [`sim_params_entries`], both on `buffer`.
-pub(crate) fn sim_params_resources(buffer: &wgpu::Buffer) -> [wgpu::BindGroupEntry<'_>; 2] {
-    let size = size_of::<crate::gpu_types::SimParams>() as u64;
-    let [a, b] = sim_params_entries().map(|e| e.binding);
-    [
-        wgpu::BindGroupEntry {
-            binding: a,
-            resource: slot(buffer, size),
-        },
-        wgpu::BindGroupEntry {
-            binding: b,
-            resource: slot(buffer, size),
-        },
-    ]
-}
-
-/// The dynamic offsets of a group with [`sim_params_entries`] (its only
-/// dynamic bindings): one sub-step's slot, for both.
-pub(crate) fn sim_params_offsets(offset: u32) -> [u32; 2] {
-    [offset, offset]
 }
 
 /// A 2-D float texture read with `textureLoad` by fragment shaders (not
@@ -178,19 +129,6 @@ pub fn uniform_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Bu
         label: Some(label),
         size,
         usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    })
-}
-
-/// The simulation's parameter blocks: bound as a uniform and, for
-/// [`steer`], as read-only storage.
-pub fn params_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
-    device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some(label),
-        size,
-        usage: wgpu::BufferUsages::UNIFORM
-            | wgpu::BufferUsages::STORAGE
-            | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     })
 }

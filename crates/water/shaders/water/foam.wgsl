@@ -1,11 +1,10 @@
-// render::fluid_foam — the diffuse particles (sph::foam_spawn,
+// water::foam — the diffuse particles (sph::foam_spawn,
 // sph::foam_advect) as soft white sprites over the water, in the
-// see-through pass after render::fluid_composite: depth-tested against the
+// see-through pass after water::composite: depth-tested against the
 // opaque scene (the pass's read-only depth), fading over their last half
 // second; bubbles, which are under the surface, fainter. Free slots
 // (life <= 0) collapse to a point and draw nothing.
 
-@group(1) @binding(0) var<uniform> camera: Camera;
 
 struct SpriteOut {
     @builtin(position) clip: vec4<f32>,
@@ -50,7 +49,7 @@ fn fs_main(in: SpriteOut) -> @location(0) vec4<f32> {
     }
     // a Gaussian footprint, 5 % at the rim: no hard edge
     let a = in.alpha * exp(-3.0 * d2);
-    let ambient = camera.sun_color.w;
+    let ambient = fv.sun_color.w;
     let lit = ambient + (1.0 - ambient) * 0.85;
     // premultiplied alpha
     return vec4<f32>(vec3<f32>(0.95, 0.97, 1.0) * lit * a, a);

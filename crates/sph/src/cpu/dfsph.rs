@@ -211,8 +211,8 @@ impl Pass<'_> {
         rate
     }
 
-    /// `dfsph::divergence_error` (solve 0) or `dfsph::density_error`
-    /// (solve 1): this iteration's κ per slot, the mean and the largest error.
+    /// `dfsph::solver_error` with SOLVER 0 (divergence) or 1 (density):
+    /// this iteration's κ per slot, the mean and the largest error.
     pub fn error(
         &self,
         solve: usize,

@@ -1,10 +1,12 @@
 //! GPU time per pass from timestamp queries, read back without stalling:
 //! a frame's passes are timed when the read-back buffer is free, and their
 //! times arrive a frame or two later. The fluid times its stages with it,
-//! the engine its main render pass.
+//! the water renderer its prepasses, the engine its main render pass.
 
 use std::sync::{Arc, Mutex};
 
+/// Timestamp queries around up to `passes` passes, resolved and read back
+/// without blocking.
 pub struct PassTimer {
     passes: u32,
     queries: wgpu::QuerySet,
