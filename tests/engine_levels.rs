@@ -277,3 +277,73 @@ fn semantic_errors_are_invalid_with_a_message() {
         Err(LevelError::Io { .. })
     ));
 }
+
+/// An unrotated box's (or plane's) outward faces: (axis, side, plane
+/// coordinate, the face's extent along the other two axes).
+fn box_faces(e: &level::EntityDesc) -> Vec<(usize, i8, f32, [(f32, f32); 2])> {
+    let half = match e.mesh {
+        MeshKind::Box { half_extents } => half_extents,
+        MeshKind::Plane { half_size } => glam::Vec3::new(half_size.0, 0.0, half_size.1),
+        MeshKind::Sphere { .. } => return Vec::new(),
+    };
+    if e.rotation_deg != glam::Vec3::ZERO {
+        return Vec::new();
+    }
+    let (lo, hi) = (e.position - half, e.position + half);
+    let mut faces = Vec::new();
+    for axis in 0..3 {
+        let [a, b] = [(axis + 1) % 3, (axis + 2) % 3];
+        let extent = [(lo[a], hi[a]), (lo[b], hi[b])];
+        for (side, at) in [(-1, lo[axis]), (1, hi[axis])] {
+            let plane_side = matches!(e.mesh, MeshKind::Plane { .. }) && (axis != 1 || side < 0);
+            if !plane_side {
+                faces.push((axis, side, at, extent));
+            }
+        }
+    }
+    faces
+}
+
+/// The pool's blue fringe under its front wall: the floor's outer faces
+/// lay in the rims' planes and reached below them, so a 2 cm band of the
+/// floor's blue showed along every wall's foot (z-fighting where the faces
+/// met). No two differently coloured faces may share a plane and an area,
+/// and the walls reach the lawn.
+#[test]
+fn the_pool_has_no_coplanar_faces_of_two_colours_and_its_walls_meet_the_lawn() {
+    let levels = available_levels();
+    let (_, path) = levels.iter().find(|(n, _)| n == "pool").unwrap();
+    let level = load_level(path).unwrap();
+    let faces: Vec<_> = level.entities.iter().map(|e| (e, box_faces(e))).collect();
+    for (i, (e1, f1)) in faces.iter().enumerate() {
+        for (e2, f2) in &faces[i + 1..] {
+            if e1.color == e2.color {
+                continue;
+            }
+            for (axis, side, at, r1) in f1 {
+                for (axis2, side2, at2, r2) in f2 {
+                    let shared = |k: usize| r1[k].1.min(r2[k].1) - r1[k].0.max(r2[k].0);
+                    let coplanar = axis == axis2 && side == side2 && (at - at2).abs() < 1e-5;
+                    assert!(
+                        !(coplanar && shared(0) > 1e-5 && shared(1) > 1e-5),
+                        "{} and {} share a face plane on axis {axis}",
+                        e1.name,
+                        e2.name
+                    );
+                }
+            }
+        }
+    }
+    let lawn = level.entities.iter().find(|e| e.name == "lawn").unwrap();
+    for rim in level.entities.iter().filter(|e| e.name.starts_with("rim")) {
+        let MeshKind::Box { half_extents } = rim.mesh else {
+            panic!()
+        };
+        let bottom = rim.position.y - half_extents.y;
+        assert!(
+            (bottom - lawn.position.y).abs() < 1e-4,
+            "{} floats at {bottom} m",
+            rim.name
+        );
+    }
+}

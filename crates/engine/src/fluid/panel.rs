@@ -50,9 +50,14 @@ pub(crate) fn panel(
         .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-8.0, 8.0))
         .default_width(260.0)
         .resizable(false)
-        .collapsible(true)
-        .default_open(false)
-        .show(ctx, |ui| contents(ui, input, controls, &mut asked));
+        // egui's window title toggles on a double click only (its arrow on
+        // one): a collapsing header toggles on a click anywhere on its row
+        .title_bar(false)
+        .show(ctx, |ui| {
+            egui::CollapsingHeader::new(egui::RichText::new("Fluid").heading())
+                .default_open(false)
+                .show(ui, |ui| contents(ui, input, controls, &mut asked));
+        });
     asked
 }
 
@@ -277,4 +282,83 @@ fn contents(
         egui::Slider::new(&mut controls.pointer_strength, POINTER_STRENGTH_RANGE)
             .text("strength (m/s²)"),
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every text the pass drew, with its rectangle.
+    fn texts(shapes: &[egui::epaint::ClippedShape]) -> Vec<(String, egui::Rect)> {
+        fn walk(s: &egui::Shape, out: &mut Vec<(String, egui::Rect)>) {
+            match s {
+                egui::Shape::Text(t) => {
+                    out.push((t.galley.text().to_owned(), s.visual_bounding_rect()))
+                }
+                egui::Shape::Vec(v) => v.iter().for_each(|s| walk(s, out)),
+                _ => {}
+            }
+        }
+        let mut out = Vec::new();
+        shapes.iter().for_each(|c| walk(&c.shape, &mut out));
+        out
+    }
+
+    fn frame(ctx: &egui::Context, events: Vec<egui::Event>) -> Vec<(String, egui::Rect)> {
+        let times = FrameTimes::default();
+        let input = PanelInput {
+            level: "pool",
+            error: None,
+            fluid: None,
+            times: &times,
+        };
+        let mut controls = Controls::default();
+        let raw = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(1280.0, 720.0),
+            )),
+            events,
+            ..Default::default()
+        };
+        let mut out = ctx.run_pass(raw, |ctx| {
+            panel(ctx, &input, &mut controls);
+        });
+        // no renderer here to take the font atlas
+        out.textures_delta.clear();
+        texts(&out.shapes)
+    }
+
+    #[test]
+    fn one_click_on_the_title_opens_the_panel() {
+        const BODY: &str = "no fluid in this level";
+        let ctx = egui::Context::default();
+        let mut shown = Vec::new();
+        for _ in 0..3 {
+            shown = frame(&ctx, vec![]);
+        }
+        assert!(!shown.iter().any(|(t, _)| t == BODY), "starts closed");
+        let at = shown
+            .iter()
+            .find(|(t, _)| t == "Fluid")
+            .expect("title drawn")
+            .1
+            .center();
+        let button = |pressed| egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        };
+        frame(&ctx, vec![egui::Event::PointerMoved(at)]);
+        frame(&ctx, vec![button(true)]);
+        frame(&ctx, vec![button(false)]);
+        for _ in 0..30 {
+            shown = frame(&ctx, vec![]);
+        }
+        assert!(
+            shown.iter().any(|(t, _)| t == BODY),
+            "one click on the title opens it"
+        );
+    }
 }

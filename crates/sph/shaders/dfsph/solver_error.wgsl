@@ -26,17 +26,17 @@ fn main(
     if i < params.num_particles {
         let dt = params.dt;
         let rate = compression_rate(i);
+        let alpha = sorted_solver[i].x;
         // divergence: the positive rate, where the particle is full
         let full = sorted_state[i].x >= FULL_FRACTION * params.rest_density;
-        let divergence = select(0.0, max(rate, 0.0), full) * dt;
+        let positive = select(0.0, max(rate, 0.0), full);
         // density: the predicted excess over the target
-        let density = max(sorted_state[i].x + dt * rate - sorted_state[i].y, 0.0);
-        // both as a density excess (kg/m³) over one step
-        let excess = select(divergence, density, SOLVER == 1u);
-        let kappa = sorted_solver[i].x * excess / (dt * dt);
+        let excess = max(sorted_state[i].x + dt * rate - sorted_state[i].y, 0.0);
+        let density = SOLVER == 1u;
+        let kappa = select(alpha * positive / dt, alpha * excess / (dt * dt), density);
         sorted_solver[i].y = kappa;
         textureStore(kappa_out, texel(i), vec4<f32>(kappa));
-        err = excess / params.rest_density;
+        err = select(positive * dt, excess, density) / params.rest_density;
     }
     store_error_sum(err, lid, wid, nwg);
 }
