@@ -24,9 +24,9 @@ fn level(text: &str) -> Level {
 /// forces (as headless runs do).
 fn frame(fluid: &mut Fluid, world: &mut BodyWorld, dt: f32) {
     let g = gpu();
-    world.advance(fluid, dt).unwrap();
+    let plan = world.advance(fluid, dt).unwrap();
     let mut enc = g.device.create_command_encoder(&Default::default());
-    fluid.step(&mut enc, dt);
+    fluid.step_planned(&mut enc, plan);
     g.queue.submit([enc.finish()]);
     fluid.fetch_timings();
     g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
@@ -84,11 +84,11 @@ fn body_impulses_match_the_cpu_twin() {
         let dt = fluid.substeps_for(1e-3).1;
         let (count, sub_dt) = fluid.substeps_for(dt);
         assert_eq!(count, 1, "{solver}: one sub-step");
-        world.advance(&mut fluid, dt).unwrap();
+        let plan = world.advance(&mut fluid, dt).unwrap();
         let colliders = world.scene.colliders();
         let g = gpu();
         let mut enc = g.device.create_command_encoder(&Default::default());
-        fluid.step(&mut enc, dt);
+        fluid.step_planned(&mut enc, plan);
         g.queue.submit([enc.finish()]);
         let got = fluid.read_body_forces().unwrap();
         let d = fluid.read_debug().unwrap();

@@ -6,7 +6,7 @@
 //! "Floating bodies".
 
 use glam::{Quat, Vec3};
-use onde_sph::{BodyForces, Fluid, FluidError, FluidParams};
+use onde_sph::{BodyForces, Fluid, FluidError, FluidParams, StepPlan};
 use rapier3d::glamx;
 use rapier3d::prelude::*;
 
@@ -517,20 +517,20 @@ fn drag_force(mass: f32, gravity: Vec3, offset: Vec3, velocity: Vec3) -> Vec3 {
 }
 
 /// One frame of the coupled world: the bodies advance by exactly the time
-/// `fluid.step(dt)` will simulate, under the fluid forces last read back;
-/// then their poses become the fluid's colliders. Call before `fluid.step`.
+/// `plan` simulates, under the fluid forces last read back (waiting for
+/// them if the GPU is still on the previous frame); then their poses become
+/// the fluid's colliders. Call before `fluid.step_planned(plan)`.
 pub fn advance_bodies(
     fluid: &mut Fluid,
     bodies: &mut Bodies,
     scene: &mut Scene,
-    dt: f32,
+    plan: StepPlan,
 ) -> Result<(), FluidError> {
     bodies.follow(fluid.params());
     if let Some(forces) = fluid.body_forces() {
         bodies.receive(forces);
     }
-    let (count, sub_dt) = fluid.substeps_for(dt);
-    bodies.step(scene, count as f32 * sub_dt);
+    bodies.step(scene, plan.simulated());
     fluid.set_colliders(&scene.colliders())
 }
 
@@ -549,9 +549,12 @@ impl BodyWorld {
         }
     }
 
-    /// See [`advance_bodies`].
-    pub fn advance(&mut self, fluid: &mut Fluid, dt: f32) -> Result<(), FluidError> {
-        advance_bodies(fluid, &mut self.bodies, &mut self.scene, dt)
+    /// Plans a frame of `dt` ([`Fluid::plan`]) and advances the bodies by
+    /// it ([`advance_bodies`]); hand the plan to `fluid.step_planned`.
+    pub fn advance(&mut self, fluid: &mut Fluid, dt: f32) -> Result<StepPlan, FluidError> {
+        let plan = fluid.plan(dt);
+        advance_bodies(fluid, &mut self.bodies, &mut self.scene, plan)?;
+        Ok(plan)
     }
 
     pub fn states(&self) -> Vec<BodyState> {

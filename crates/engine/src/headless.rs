@@ -210,11 +210,11 @@ fn step_frame(
     let mut left = frame_dt;
     let mut substeps = 0;
     loop {
-        world.advance(fluid, left)?;
+        let plan = world.advance(fluid, left)?;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("headless frame"),
         });
-        let report = fluid.step(&mut encoder, left);
+        let report = fluid.step_planned(&mut encoder, plan);
         queue.submit([encoder.finish()]);
         fluid.fetch_timings();
         substeps += report.substeps;

@@ -1,5 +1,10 @@
 //! `#[repr(C)]` mirrors of the WGSL structs; `tests/shaders.rs` checks them
 //! against naga's layout of the shaders.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use bytemuck::{Pod, Zeroable};
 

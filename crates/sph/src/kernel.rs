@@ -1,4 +1,9 @@
 //! CPU copies of the kernel functions in `shaders/sph/common.wgsl`.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use std::f32::consts::PI;
 

@@ -5,6 +5,8 @@
 //! One step, for each sub-step: hash → sort → ranges → reorder → density →
 //! forces → integrate (see `ARCHITECTURE.md`).
 
+#![warn(missing_docs)]
+
 pub mod bodies;
 mod contract;
 pub mod cpu;
@@ -14,16 +16,21 @@ mod error;
 pub mod export;
 mod fluid;
 pub mod foam;
+#[doc(hidden)]
 pub mod gpu_types;
+#[doc(hidden)]
 pub mod kernel;
 mod layout;
+#[doc(hidden)]
 pub mod output;
 mod params;
 mod particle;
 mod readback;
 pub mod setup;
+#[doc(hidden)]
 pub mod shaders;
 pub mod solver_stats;
+#[doc(hidden)]
 pub mod sort;
 mod stage;
 mod validate;
@@ -32,7 +39,8 @@ pub use bodies::{BodyForces, BodyImpulse};
 pub use contract::{minimum_limits, optional_features, required_features, required_limits};
 pub use error::FluidError;
 pub use fluid::{
-    DebugState, Fluid, RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, StepReport, WCSPH_COAST,
+    DebugState, Fluid, RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, StepPlan, StepReport,
+    WCSPH_COAST,
 };
 pub use foam::{DiffuseKind, DiffuseParticle, FoamSettings};
 pub use params::{

@@ -5,6 +5,11 @@
 //! output) is written in place, and its write errors are reported.
 //! Symbolic links are followed: the file they point to is replaced, not the
 //! link. Paths are checked with [`OutputPath::check`] before any work.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};

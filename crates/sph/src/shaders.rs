@@ -1,6 +1,11 @@
 //! The WGSL sources, one kernel per file, each composed with the shared
 //! file it needs. File name = pipeline label: `sph::density` lives in
 //! `crates/sph/shaders/sph/density.wgsl`.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use onde_gpu::{shader_file as kernel, wgsl as shader};
 

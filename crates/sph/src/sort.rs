@@ -3,6 +3,11 @@
 //! builds a histogram per tile of 1024, `sort::scan` turns the histograms into
 //! output offsets, `sort::scatter` writes each pair to its slot. Nothing
 //! depends on the subgroup size or on workgroups waiting for each other.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use crate::gpu_types::SortParams;
 use crate::shaders::{self, compute_pipeline};

@@ -215,20 +215,20 @@ impl SphHook {
         } else if dt < 0.75 * TARGET_FRAME_S {
             self.budget = (self.budget + 1).min(onde_sph::MAX_SUBSTEPS);
         }
-        let frame_dt = if self.controls.paused {
-            1.0 / 60.0
+        // one plan for the frame, handed to the bodies and the fluid
+        let plan = if self.controls.paused {
+            fluid.plan(1.0 / 60.0)
         } else {
             // at most `budget` sub-steps: the fluid runs slower than real time
-            let cap = self.budget as f32 * fluid.substep_bound(dt.clamp(0.0, MAX_FRAME_DT));
-            dt.clamp(0.0, MAX_FRAME_DT).min(cap)
+            fluid.plan_within(dt.clamp(0.0, MAX_FRAME_DT), self.budget)
         };
         if let Some(bodies) = &mut self.bodies
-            && let Err(e) = advance_bodies(fluid, bodies, scene, frame_dt)
+            && let Err(e) = advance_bodies(fluid, bodies, scene, plan)
         {
             self.error = Some(e.to_string());
         }
         let t = Instant::now();
-        self.times.report = fluid.step(encoder, frame_dt);
+        self.times.report = fluid.step_planned(encoder, plan);
         self.times.record_ms = t.elapsed().as_secs_f32() * 1e3;
     }
 }

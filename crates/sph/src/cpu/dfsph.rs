@@ -1,6 +1,11 @@
 //! The CPU twin of the DFSPH passes (`shaders/dfsph/`, `sph/neighbours`):
 //! the same arithmetic, pass by pass, in f32 with rayon, from the same
 //! [`SimParams`]. [`crate::cpu::CpuFluid`] runs them in the GPU's order.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;

@@ -4,6 +4,11 @@
 //! the ring's next slots in sorted-particle order; the GPU hands those
 //! slots out in whatever order its threads arrive, so tests compare the
 //! newborn as a set.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use glam::{Vec3, Vec4, Vec4Swizzles};
 

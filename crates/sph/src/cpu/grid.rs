@@ -1,5 +1,10 @@
 //! The twin of the grid passes: cell keys (`sph::hash`), the sort, cell
 //! ranges (`sph::ranges`) and the neighbour walk over the cells within 2h.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use glam::{IVec3, Vec3, Vec4};
 use rayon::prelude::*;

@@ -303,13 +303,21 @@ impl CpuFluid {
 }
 
 mod bodies;
+#[doc(hidden)]
 pub mod dfsph;
+#[doc(hidden)]
 pub mod foam;
 mod grid;
 mod passes;
 mod walls;
 
+// the twin's passes, one function per kernel: for the tests that compare
+// them with the GPU's, not part of the API
+#[doc(hidden)]
 pub use bodies::{BodyInputs, body_impulses};
+#[doc(hidden)]
 pub use grid::*;
+#[doc(hidden)]
 pub use passes::*;
+#[doc(hidden)]
 pub use walls::*;

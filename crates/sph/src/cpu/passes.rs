@@ -1,6 +1,11 @@
 //! The twin of the WCSPH particle passes: density (`sph::density`), forces
 //! (`sph::forces`), integration and the constraints every solver shares
 //! (`sph::integrate`), the pointer.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;

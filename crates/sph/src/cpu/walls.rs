@@ -1,6 +1,11 @@
 //! The twin of the boundary terms in `shaders/sph/common.wgsl`: the
 //! colliders' and the container's surfaces, and the analytic share of rest
 //! fluid beyond them in density and its gradient.
+//!
+//! Not part of Onde's API: public for onde-engine and Onde's tests (the
+//! GPU-against-twin comparisons), hidden from the docs, free to change.
+
+#![allow(missing_docs)]
 
 use glam::Vec3;
 

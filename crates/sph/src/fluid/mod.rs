@@ -33,6 +33,30 @@ use onde_gpu::bindings;
 pub use relax::{RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, WCSPH_COAST};
 pub(crate) use relax::{relax_schedule, relax_setup};
 
+/// One frame's sub-steps, computed once ([`Fluid::plan`]) and handed to
+/// everything that must agree on them: the rigid bodies advance by
+/// [`StepPlan::simulated`], then [`Fluid::step_planned`] records exactly
+/// these sub-steps, whatever read-back arrived in between.
+///
+/// ```
+/// let plan = onde_sph::StepPlan { count: 4, dt: 0.004 };
+/// assert!((plan.simulated() - 0.016).abs() < 1e-9);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct StepPlan {
+    /// Sub-steps in the frame (0: nothing to simulate).
+    pub count: u32,
+    /// Each one's length (s).
+    pub dt: f32,
+}
+
+impl StepPlan {
+    /// Simulated seconds: `count * dt`.
+    pub fn simulated(&self) -> f32 {
+        self.count as f32 * self.dt
+    }
+}
+
 /// What one [`Fluid::step`] did.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StepReport {
@@ -232,7 +256,25 @@ impl Fluid {
     /// bound, or DFSPH's λ s / v_max from the last read-back largest speed,
     /// raised by what gravity and the pointer can add in the frame.
     pub fn substeps_for(&self, dt: f32) -> (u32, f32) {
-        substeps(dt, self.substep_bound(dt), self.params.max_substeps)
+        let plan = self.plan(dt);
+        (plan.count, plan.dt)
+    }
+
+    /// The sub-steps of a frame of `dt` seconds, from the newest read-back
+    /// (see [`Fluid::substeps_for`]).
+    pub fn plan(&self, dt: f32) -> StepPlan {
+        let (count, dt) = substeps(dt, self.substep_bound(dt), self.params.max_substeps);
+        StepPlan { count, dt }
+    }
+
+    /// As [`Fluid::plan`], with at most `budget` sub-steps: a frame longer
+    /// than they can cover is simulated short (the fluid runs slower than
+    /// real time rather than stall a slow machine).
+    pub fn plan_within(&self, dt: f32, budget: u32) -> StepPlan {
+        let bound = self.substep_bound(dt);
+        let dt = dt.min(budget.max(1) as f32 * bound);
+        let (count, dt) = substeps(dt, bound, self.params.max_substeps);
+        StepPlan { count, dt }
     }
 
     /// The longest sub-step a frame of `dt` may take now (s).
@@ -276,10 +318,27 @@ impl Fluid {
     }
 
     /// Records one frame of `dt` seconds into `encoder`: as many sub-steps
-    /// as the stability bound asks, each the full pass sequence of
-    /// [`Fluid::stage_order`]. Submit the encoder before the next `step`'s uniforms
-    /// would overwrite these (at most 64 sub-steps per submission).
+    /// as the stability bound asks ([`Fluid::plan`]), each the full pass
+    /// sequence of [`Fluid::stage_order`]. Blocks on nothing.
+    ///
+    /// Rules: submit the encoder before the next `step` (its parameter
+    /// blocks live in one ring of [`crate::MAX_SUBSTEPS`] = 64 slots, so one
+    /// submission holds at most 64 sub-steps), then call
+    /// [`Fluid::fetch_timings`], which starts the read-backs the next
+    /// frame's time step is chosen from.
     pub fn step(&mut self, encoder: &mut wgpu::CommandEncoder, dt: f32) -> StepReport {
+        let plan = self.plan(dt);
+        self.step_planned(encoder, plan)
+    }
+
+    /// As [`Fluid::step`], for sub-steps planned beforehand ([`Fluid::plan`],
+    /// [`Fluid::plan_within`]): what the bodies were advanced by is what is
+    /// simulated. A `count` over [`crate::MAX_SUBSTEPS`] is capped.
+    pub fn step_planned(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        plan: StepPlan,
+    ) -> StepReport {
         if let Some(d) = &mut self.dfsph {
             let stats = d.stats.latest();
             if let Some(stats) = stats {
@@ -287,8 +346,8 @@ impl Fluid {
             }
             d.recorded = recorded_iterations(stats.as_ref(), &self.params);
         }
-        let (count, sub_dt) = self.substeps_for(dt);
-        if count == 0 {
+        let (count, sub_dt) = (plan.count.min(MAX_SUBSTEPS), plan.dt);
+        if count == 0 || !(sub_dt > 0.0 && sub_dt.is_finite()) {
             return StepReport::default();
         }
         if self.slot_cursor + count > MAX_SUBSTEPS {
