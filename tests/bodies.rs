@@ -517,9 +517,9 @@ fn body_forces_are_one_frame_late_however_far_the_caller_runs_ahead() {
             got, end_of_last,
             "frame {frame}: forces of the fluid time {got:?}, want the last frame's"
         );
-        world.advance(&mut fluid, 1.0 / 60.0).unwrap();
+        let plan = world.advance(&mut fluid, 1.0 / 60.0).unwrap();
         let mut enc = g.device.create_command_encoder(&Default::default());
-        fluid.step(&mut enc, 1.0 / 60.0);
+        fluid.step_planned(&mut enc, plan);
         g.queue.submit([enc.finish()]);
         fluid.fetch_timings();
         // no poll: the next frame is recorded while the GPU may be on this one
