@@ -34,7 +34,9 @@ pub struct BodyImpulse {
 /// time they were gathered over (s): impulse / `simulated` is the mean force.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct BodyForces {
+    /// One impulse per coupled collider, in their order.
     pub bodies: Vec<BodyImpulse>,
+    /// Simulated time the impulses were gathered over (s).
     pub simulated: f32,
     /// The fluid's time at the end of that frame (s).
     pub time: f64,

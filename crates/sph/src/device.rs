@@ -6,8 +6,11 @@ use crate::FluidError;
 
 /// An adapter with the device and queue opened on it.
 pub struct Gpu {
+    /// The adapter chosen.
     pub adapter: wgpu::Adapter,
+    /// The device opened on it, with Onde's features and limits.
     pub device: wgpu::Device,
+    /// The device's queue.
     pub queue: wgpu::Queue,
 }
 
@@ -49,6 +52,8 @@ const PLATFORM_BACKENDS: wgpu::Backends = wgpu::Backends::VULKAN.union(wgpu::Bac
 #[cfg(not(any(windows, target_vendor = "apple")))]
 const PLATFORM_ALLOWED: &str = "auto, vulkan or gl on this system (dx12 is Windows only, metal Apple only; without a GPU, install mesa-vulkan-drivers for the software Vulkan driver)";
 
+/// The backends a value of `ONDE_BACKEND` names, case-insensitive: empty or
+/// `auto` (all), `vulkan`/`vk`, `gl`/`opengl`/`gles`, `metal` or `dx12`.
 pub fn parse_backends(value: &str) -> Result<wgpu::Backends, FluidError> {
     Ok(match value.trim().to_ascii_lowercase().as_str() {
         "" | "auto" => wgpu::Backends::all(),
@@ -74,6 +79,7 @@ pub fn instance_flags(flags: wgpu::InstanceFlags) -> wgpu::InstanceFlags {
     flags - wgpu::InstanceFlags::VALIDATION_INDIRECT_CALL
 }
 
+/// An instance over `backends`, with [`instance_flags`].
 pub fn instance(backends: wgpu::Backends) -> wgpu::Instance {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = backends;

@@ -122,6 +122,7 @@ pub fn read_ply(mut input: impl BufRead) -> io::Result<(Vec<ParticleState>, f64)
 /// Aggregate measures of a particle set, as the stats lines report them.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Summary {
+    /// Particles measured.
     pub count: usize,
     /// Mean compression max(ρ − ρ0, 0) / ρ0: how far the fluid is from
     /// incompressible. A free surface's deficit (ρ < ρ0 because half the
@@ -129,15 +130,19 @@ pub struct Summary {
     pub mean_density_error: f64,
     /// Max compression max(ρ − ρ0, 0) / ρ0.
     pub max_density_error: f64,
+    /// Largest particle speed (m/s).
     pub max_speed: f64,
     /// J.
     pub kinetic_energy: f64,
     /// Pa: the solver's pressure (DFSPH: κρ² of both solves; WCSPH: k(ρ − ρ0)).
     pub mean_pressure: f64,
+    /// Largest pressure (Pa).
     pub max_pressure: f64,
 }
 
 impl Summary {
+    /// The measures of `particles`, each of `mass` (kg), against the rest
+    /// density `rest_density` (kg/m³).
     pub fn of(particles: &[ParticleState], mass: f32, rest_density: f32) -> Self {
         let mut s = Summary {
             count: particles.len(),

@@ -131,21 +131,35 @@ impl FoamSettings {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct FoamParams {
+    /// The fluid's gravity (m/s²).
     pub gravity: [f32; 3],
+    /// The frame's simulated time (s).
     pub dt: f32,
+    /// [`FoamSettings::capacity`].
     pub capacity: u32,
+    /// The random numbers' seed; changes every frame.
     pub seed: u32,
+    /// [`FoamSettings::lifetime`] (s).
     pub lifetime: f32,
+    /// [`FoamSettings::rate`] (per fluid particle per second).
     pub rate: f32,
+    /// [`FoamSettings::trapped_air`] (m/s).
     pub trapped_air: [f32; 2],
+    /// [`FoamSettings::kinetic`] (J/kg).
     pub kinetic: [f32; 2],
+    /// [`FoamSettings::buoyancy`] (g).
     pub buoyancy: f32,
+    /// [`FoamSettings::drag`] (0–1).
     pub drag: f32,
+    /// [`FoamSettings::spray_below`].
     pub spray_below: u32,
+    /// [`FoamSettings::bubble_above`].
     pub bubble_above: u32,
 }
 
 impl FoamParams {
+    /// The uniform for a frame of `dt` seconds under `gravity` (m/s²), from
+    /// the settings `s` and the frame's `seed`.
     pub fn new(s: &FoamSettings, gravity: Vec3, dt: f32, seed: u32) -> Self {
         Self {
             gravity: gravity.to_array(),
@@ -167,22 +181,31 @@ impl FoamParams {
 /// What a diffuse particle is, by its fluid neighbours.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DiffuseKind {
+    /// Fewer than [`FoamSettings::spray_below`] fluid neighbours: moves
+    /// under gravity alone.
     Spray,
+    /// Between the two counts: moves with the fluid.
     Foam,
+    /// More than [`FoamSettings::bubble_above`] fluid neighbours: rises
+    /// against gravity, dragged by the fluid.
     Bubble,
 }
 
 /// One slot of the ring, as read back.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DiffuseParticle {
+    /// Position (m).
     pub position: Vec3,
     /// Seconds left; ≤ 0: a free slot.
     pub life: f32,
+    /// Velocity (m/s).
     pub velocity: Vec3,
+    /// Spray, foam or bubble, as last classified.
     pub kind: DiffuseKind,
 }
 
 impl DiffuseParticle {
+    /// Whether the slot holds a living particle (`life` > 0).
     pub fn alive(&self) -> bool {
         self.life > 0.0
     }

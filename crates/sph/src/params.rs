@@ -22,17 +22,22 @@ pub const CELL_REACH: u32 = 2;
 /// Axis-aligned box (m).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Aabb {
+    /// The corner with the least x, y and z (m).
     pub min: Vec3,
+    /// The corner with the greatest x, y and z (m).
     pub max: Vec3,
 }
 
 impl Aabb {
+    /// The box from corner `min` to corner `max`.
     pub fn new(min: Vec3, max: Vec3) -> Self {
         Self { min, max }
     }
+    /// Side lengths, `max − min` (m).
     pub fn size(&self) -> Vec3 {
         self.max - self.min
     }
+    /// Whether `p` lies inside or on the boundary.
     pub fn contains(&self, p: Vec3) -> bool {
         p.cmpge(self.min).all() && p.cmple(self.max).all()
     }
@@ -134,13 +139,18 @@ pub struct DerivedParams {
     /// λh/c. DFSPH adds the flow's bound λ s / v_max each frame
     /// ([`DerivedParams::flow_dt`]).
     pub max_dt: f32,
+    /// Particle spacing s (m), [`FluidParams::particle_spacing`].
     pub spacing: f32,
+    /// Courant number λ, [`FluidParams::cfl`].
     pub cfl: f32,
+    /// The pressure solver, [`FluidParams::solver`].
     pub solver: Solver,
     /// |g| (m/s²).
     pub gravity: f32,
     /// Grid cell side, 2h / [`CELL_REACH`] (m).
     pub cell_size: f32,
+    /// Grid cells along x, y and z: the container over the cell side,
+    /// rounded up (at least 1).
     pub grid_dims: UVec3,
     /// DFSPH: the least denominator α_i = 1 / (…) may have, half of what a
     /// particle inside resting fluid reads (m² Σ_j |∇K_ij|² on a lattice).
@@ -152,6 +162,7 @@ pub struct DerivedParams {
 }
 
 impl DerivedParams {
+    /// Grid cells in all, the product of [`Self::grid_dims`].
     pub fn num_cells(&self) -> u32 {
         self.grid_dims.x * self.grid_dims.y * self.grid_dims.z
     }

@@ -8,7 +8,9 @@ pub const MAX_COLLIDERS: usize = 64;
 /// Initial state of one particle (SI units: m, m/s).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Particle {
+    /// Position (m), inside the container.
     pub position: Vec3,
+    /// Velocity (m/s).
     pub velocity: Vec3,
 }
 
@@ -16,19 +18,27 @@ pub struct Particle {
 /// (Pa) of the last sub-step.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ParticleState {
+    /// Position (m).
     pub position: Vec3,
+    /// Velocity (m/s).
     pub velocity: Vec3,
+    /// Density ρ (kg/m³).
     pub density: f32,
+    /// Pressure (Pa): WCSPH's k max(ρ − ρ0, 0), DFSPH's κρ² of both solves.
     pub pressure: f32,
 }
 
+/// The shape of a [`Collider`], in its local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ColliderShape {
     /// Oriented box, half sizes along its local axes (m).
     Box {
+        /// Half the box's size along each local axis (m), each > 0.
         half_extents: Vec3,
     },
+    /// A ball.
     Sphere {
+        /// Radius (m), > 0.
         radius: f32,
     },
 }
@@ -39,10 +49,15 @@ pub enum ColliderShape {
 /// no-penetration and friction are relative to at x.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Collider {
+    /// Its shape, about `center` in the local frame.
     pub shape: ColliderShape,
+    /// Centre at the end of the frame (m).
     pub center: Vec3,
+    /// Orientation: local axes to world, a unit quaternion.
     pub rotation: Quat,
+    /// Centre at the start of the frame (m).
     pub prev_center: Vec3,
+    /// Linear velocity (m/s), world frame.
     pub velocity: Vec3,
     /// rad/s, world frame.
     pub angular_velocity: Vec3,
@@ -103,8 +118,12 @@ impl Collider {
 /// push) or towards it (< 0, pull), in m/s², fading linearly to the radius.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pointer {
+    /// The ray's start (m).
     pub origin: Vec3,
+    /// The ray's direction, non-zero; normalised before use.
     pub direction: Vec3,
+    /// Reach from the ray (m), ≥ 0.
     pub radius: f32,
+    /// Acceleration on the ray (m/s²): > 0 pushes, < 0 pulls; |strength| ≤ 10 000.
     pub strength: f32,
 }

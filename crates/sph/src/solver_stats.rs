@@ -12,6 +12,7 @@ use crate::gpu_types::GpuSolverHead;
 pub struct SolverStats {
     /// Largest particle speed at the end of a sub-step (m/s).
     pub max_speed: f32,
+    /// Sub-steps the frame took.
     pub substeps: u32,
     /// Iterations summed over the frame: [divergence, density].
     pub iterations: [u32; 2],

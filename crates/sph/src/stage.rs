@@ -5,16 +5,29 @@
 /// warm start and iterations) of a sub-step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {
+    /// Each particle's cell key (`sph::hash`).
     Hash,
+    /// The radix sort of (key, particle) pairs by key.
     Sort,
+    /// Each cell's first sorted slot (`sph::ranges`).
     Ranges,
+    /// Positions and velocities gathered into cell order (`sph::reorder`).
     Reorder,
+    /// DFSPH: each particle's neighbour list within 2h.
     Neighbours,
+    /// Density (WCSPH: and pressure; DFSPH: and the factor α).
     Density,
+    /// DFSPH: the divergence-free solve.
     Divergence,
+    /// WCSPH: pressure, viscosity, walls and gravity as one acceleration
+    /// (`sph::forces`).
     Forces,
+    /// DFSPH: the non-pressure accelerations (viscosity, gravity, pointer,
+    /// external forces).
     Viscosity,
+    /// DFSPH: the constant-density solve.
     Pressure,
+    /// Time integration and the container and collider constraints.
     Integrate,
 }
 

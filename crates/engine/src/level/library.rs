@@ -12,13 +12,13 @@ pub const BUILTIN_PREFIX: &str = "builtin:";
 /// The shipped levels, embedded so that the binary finds them wherever it
 /// runs from or is installed.
 pub const BUILTIN_LEVELS: [(&str, &str); 4] = [
-    ("canal", include_str!("../../../../levels/canal.ron")),
+    ("canal", include_str!("../../levels/canal.ron")),
     (
         "dam_break",
-        include_str!("../../../../levels/dam_break.ron"),
+        include_str!("../../levels/dam_break.ron"),
     ),
-    ("harbour", include_str!("../../../../levels/harbour.ron")),
-    ("pool", include_str!("../../../../levels/pool.ron")),
+    ("harbour", include_str!("../../levels/harbour.ron")),
+    ("pool", include_str!("../../levels/pool.ron")),
 ];
 
 /// The path a shipped level is known by (`builtin:pool.ron`).

@@ -19,19 +19,29 @@ use crate::{
 /// The internal arrays of the last sub-step, as [`crate::DebugState`] has them.
 #[derive(Clone, Debug, Default)]
 pub struct CpuStages {
+    /// Cell keys in sorted order.
     pub keys: Vec<u32>,
+    /// The particle (input index) in each sorted slot.
     pub order: Vec<u32>,
+    /// First sorted slot with key >= c, for every cell c and one past.
     pub cell_start: Vec<u32>,
+    /// (density (kg/m³), pressure (Pa)) per sorted slot.
     pub sorted_state: Vec<[f32; 2]>,
+    /// Acceleration per sorted slot (m/s²; DFSPH: the non-pressure part).
     pub sorted_accel: Vec<Vec3>,
     /// DFSPH: the lists, (α, source, κ divergence, κ density) per slot, the
     /// velocities after the density solve, and what each solve did.
     pub neighbours: Vec<u32>,
+    /// DFSPH: (α, source, κ divergence, κ density) per sorted slot.
     pub sorted_solver: Vec<[f32; 4]>,
+    /// DFSPH: velocities per sorted slot after the density solve (m/s).
     pub sorted_vel: Vec<Vec3>,
+    /// DFSPH: what the divergence and density solves did.
     pub solves: [SolveReport; 2],
 }
 
+/// The CPU twin of [`crate::Fluid`]: the same parameters, checks and
+/// sub-steps, run on the CPU.
 pub struct CpuFluid {
     params: FluidParams,
     derived: DerivedParams,
@@ -52,6 +62,8 @@ pub struct CpuFluid {
 }
 
 impl CpuFluid {
+    /// A fluid of `particles` with `params`, checked as
+    /// [`crate::Fluid::new`] checks them (less the device's limits).
     pub fn new(params: FluidParams, particles: &[Particle]) -> Result<Self, FluidError> {
         let derived = params.derive()?;
         validate_particles(&params, particles)?;
@@ -74,9 +86,11 @@ impl CpuFluid {
         })
     }
 
+    /// The quantities derived from the parameters.
     pub fn derived(&self) -> &DerivedParams {
         &self.derived
     }
+    /// Simulated seconds since creation.
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -94,18 +108,23 @@ impl CpuFluid {
         substeps(dt, bound, self.params.max_substeps)
     }
 
+    /// Replaces the solid colliders, checked as [`crate::Fluid::set_colliders`]
+    /// checks them.
     pub fn set_colliders(&mut self, colliders: &[Collider]) -> Result<(), FluidError> {
         validate_colliders(colliders)?;
         self.colliders = colliders.to_vec();
         Ok(())
     }
 
+    /// Sets or clears (`None`) the interaction force.
     pub fn set_pointer(&mut self, pointer: Option<Pointer>) -> Result<(), FluidError> {
         validate_pointer(&pointer)?;
         self.pointer = pointer;
         Ok(())
     }
 
+    /// One force per particle (N), in input order, kept until replaced;
+    /// an empty slice clears them.
     pub fn set_external_forces(&mut self, forces: &[Vec3]) -> Result<(), FluidError> {
         validate_forces(forces, self.pos.len())?;
         if forces.is_empty() {
@@ -116,6 +135,7 @@ impl CpuFluid {
         Ok(())
     }
 
+    /// Every particle's state, in input order.
     pub fn particles(&self) -> Vec<ParticleState> {
         self.pos
             .iter()

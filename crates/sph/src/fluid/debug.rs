@@ -12,7 +12,9 @@ use crate::{BodyForces, DiffuseParticle, FluidError, ParticleState};
 /// Internal buffers of the last sub-step, read back for tests.
 #[derive(Clone, Debug, Default)]
 pub struct DebugState {
+    /// Cell keys in sorted order.
     pub keys: Vec<u32>,
+    /// The particle (input index) in each sorted slot.
     pub order: Vec<u32>,
     /// First sorted slot with key >= c, for every cell c and one past.
     pub cell_start: Vec<u32>,

@@ -60,7 +60,9 @@ impl StepPlan {
 /// What one [`Fluid::step`] did.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StepReport {
+    /// Sub-steps taken.
     pub substeps: u32,
+    /// Each one's length (s).
     pub substep_dt: f32,
     /// Simulated seconds: `substeps * substep_dt`, less than the requested
     /// dt when the sub-step cap bites.
@@ -102,6 +104,9 @@ pub struct Fluid {
 }
 
 impl Fluid {
+    /// A fluid of `particles` with `params` on `device`: checks the
+    /// parameters, the particles and the device's limits, then builds the
+    /// buffers and pipelines.
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -171,15 +176,19 @@ impl Fluid {
         })
     }
 
+    /// Number of particles.
     pub fn len(&self) -> usize {
         self.n as usize
     }
+    /// Whether the fluid has no particles (never, once built).
     pub fn is_empty(&self) -> bool {
         self.n == 0
     }
+    /// The parameters in use.
     pub fn params(&self) -> &FluidParams {
         &self.params
     }
+    /// The quantities derived from the parameters.
     pub fn derived(&self) -> &DerivedParams {
         &self.derived
     }
