@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::camera::Camera;
 use crate::hook::{FluidHook, FrameInput, InteractionState};
 use crate::level::{Level, LevelError, load_level};
-use crate::render::{Backdrop, FrameContext, Layers, Renderer};
+use crate::render::Renderer;
 use crate::scene::Scene;
 
 pub struct Game {
@@ -129,7 +129,7 @@ impl Game {
             size,
             &self.scene,
             &self.camera,
-            &mut HookLayers(&mut *self.hook),
+            &mut *self.hook,
         );
     }
 
@@ -137,28 +137,5 @@ impl Game {
     /// previous ones.
     pub fn end_frame(&mut self) {
         self.scene.commit_motion();
-    }
-}
-
-/// The hook as the renderer's [`Layers`].
-struct HookLayers<'a>(&'a mut dyn FluidHook);
-
-impl Layers for HookLayers<'_> {
-    fn opaque(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
-        self.0.draw(pass, ctx);
-    }
-    fn see_through(&self) -> bool {
-        self.0.see_through()
-    }
-    fn prepare_see_through(
-        &mut self,
-        encoder: &mut wgpu::CommandEncoder,
-        ctx: &FrameContext,
-        backdrop: &Backdrop,
-    ) {
-        self.0.prepare_see_through(encoder, ctx, backdrop);
-    }
-    fn draw_see_through(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
-        self.0.draw_see_through(pass, ctx);
     }
 }

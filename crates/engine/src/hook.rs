@@ -6,7 +6,7 @@ use glam::Vec2;
 
 use crate::camera::{Camera, Ray};
 use crate::level::Level;
-use crate::render::{Backdrop, FrameContext, Renderer};
+use crate::render::{Layers, Renderer};
 use crate::scene::{EntityId, Scene};
 
 /// Movement: look and walk, no interaction. Interaction: camera frozen,
@@ -70,7 +70,7 @@ pub struct FrameInput<'a> {
 /// Per-frame simulation and drawing beside the engine (the fluid).
 /// Every method has a no-op default.
 #[allow(unused_variables)]
-pub trait FluidHook {
+pub trait FluidHook: Layers {
     /// Once, when the renderer exists: build pipelines here
     /// (`renderer.camera_layout()`, `color_format()`, `sample_count()`,
     /// [`crate::render::DEPTH_FORMAT`]).
@@ -93,29 +93,6 @@ pub trait FluidHook {
     /// this frame's collider motion; work may be recorded into `encoder`,
     /// which is submitted with the frame.
     fn update(&mut self, encoder: &mut wgpu::CommandEncoder, frame: &mut FrameInput) {}
-
-    /// Inside the main pass, after the entities (MSAA, depth-tested).
-    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
-
-    /// Whether this frame draws a see-through layer (the water's surface):
-    /// see [`crate::render::Layers`].
-    fn see_through(&self) -> bool {
-        false
-    }
-
-    /// After the main pass: the see-through layer's own passes, which may
-    /// read the opaque scene's colour and depth.
-    fn prepare_see_through(
-        &mut self,
-        encoder: &mut wgpu::CommandEncoder,
-        ctx: &FrameContext,
-        backdrop: &Backdrop,
-    ) {
-    }
-
-    /// The see-through pass, over the opaque scene, with its depth attached
-    /// read-only (see [`crate::render::Layers::draw_see_through`]).
-    fn draw_see_through(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
 
     /// Extra egui panels (windowed runs only).
     fn ui(&mut self, ctx: &egui::Context) {}
@@ -151,4 +128,5 @@ pub trait FluidHook {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NoFluid;
 
+impl Layers for NoFluid {}
 impl FluidHook for NoFluid {}

@@ -13,7 +13,7 @@ use super::spheres::{FluidStyle, SpheresRenderer};
 use crate::bodies::{Bodies, advance_bodies};
 use crate::hook::{FluidHook, FrameInput, InteractionState, Mode};
 use crate::level::Level;
-use crate::render::{Backdrop, FrameContext, Renderer};
+use crate::render::{Backdrop, FrameContext, Layers, Renderer};
 use crate::scene::Scene;
 use onde_water::{Particles, SceneTextures, WaterConfig, WaterRenderer, WaterStyle, WaterView};
 
@@ -309,6 +309,81 @@ impl FluidHook for SphHook {
         self.step(encoder, &mut *frame.scene, frame.dt, frame.interaction);
     }
 
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
+
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
+    }
+
+    fn ui(&mut self, ctx: &egui::Context) {
+        let input = PanelInput {
+            level: self.level.as_ref().map_or("", |l| l.name.as_str()),
+            error: self.error.as_deref(),
+            fluid: self.fluid.as_ref(),
+            times: &self.times,
+        };
+        let asked = panel(ctx, &input, &mut self.controls);
+        if asked.edited.is_some() {
+            self.edited = asked.edited;
+        }
+        self.step_once |= asked.step;
+        self.reset |= asked.reset;
+        if asked.level.is_some() {
+            self.level_request = asked.level;
+        }
+    }
+
+    fn draws_fluid(&self) -> bool {
+        true
+    }
+
+    fn take_level_request(&mut self) -> Option<std::path::PathBuf> {
+        self.level_request.take()
+    }
+
+    fn status(&self) -> Option<String> {
+        let f = self.fluid.as_ref()?;
+        let r = self.times.report;
+        Some(format!(
+            "{} particles · {} sub-steps of {:.2} ms · t = {:.2} s",
+            f.len(),
+            r.substeps,
+            r.substep_dt * 1e3,
+            f.time()
+        ))
+    }
+}
+
+impl Layers for SphHook {
+    fn opaque(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
+        if self.fluid.is_none() || self.see_through() {
+            return;
+        }
+        let (Some(fluid), Some(renderer), Some(queue)) = (&self.fluid, &self.spheres, &self.queue)
+        else {
+            return;
+        };
+        let p = fluid.params();
+        renderer.set_style(
+            queue,
+            FluidStyle {
+                radius: 0.8 * p.particle_spacing,
+                mode: self.controls.color_mode as u32,
+                speed_scale: 3.0,
+                rest_density: p.rest_density,
+            },
+        );
+        renderer.draw(
+            pass,
+            ctx.camera_bind_group,
+            fluid.positions_buffer(),
+            fluid.velocities_buffer(),
+            fluid.len() as u32,
+        );
+    }
+
     fn see_through(&self) -> bool {
         self.controls.surface && self.fluid.is_some() && self.surface.is_some()
     }
@@ -351,15 +426,7 @@ impl FluidHook for SphHook {
         );
     }
 
-    fn as_any(&self) -> Option<&dyn std::any::Any> {
-        Some(self)
-    }
-
-    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
-        Some(self)
-    }
-
-    fn draw_see_through(&self, pass: &mut wgpu::RenderPass<'_>, _ctx: &FrameContext) {
+    fn draw_see_through(&mut self, pass: &mut wgpu::RenderPass<'_>, _ctx: &FrameContext) {
         if let Some(surface) = &self.surface {
             let foam = self.fluid.as_ref().and_then(|f| f.foam_buffers());
             let foam = foam.map(|(positions, velocities, count)| Particles {
@@ -369,70 +436,5 @@ impl FluidHook for SphHook {
             });
             surface.draw(pass, foam);
         }
-    }
-
-    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {
-        if self.fluid.is_none() || self.see_through() {
-            return;
-        }
-        let (Some(fluid), Some(renderer), Some(queue)) = (&self.fluid, &self.spheres, &self.queue)
-        else {
-            return;
-        };
-        let p = fluid.params();
-        renderer.set_style(
-            queue,
-            FluidStyle {
-                radius: 0.8 * p.particle_spacing,
-                mode: self.controls.color_mode as u32,
-                speed_scale: 3.0,
-                rest_density: p.rest_density,
-            },
-        );
-        renderer.draw(
-            pass,
-            ctx.camera_bind_group,
-            fluid.positions_buffer(),
-            fluid.velocities_buffer(),
-            fluid.len() as u32,
-        );
-    }
-
-    fn ui(&mut self, ctx: &egui::Context) {
-        let input = PanelInput {
-            level: self.level.as_ref().map_or("", |l| l.name.as_str()),
-            error: self.error.as_deref(),
-            fluid: self.fluid.as_ref(),
-            times: &self.times,
-        };
-        let asked = panel(ctx, &input, &mut self.controls);
-        if asked.edited.is_some() {
-            self.edited = asked.edited;
-        }
-        self.step_once |= asked.step;
-        self.reset |= asked.reset;
-        if asked.level.is_some() {
-            self.level_request = asked.level;
-        }
-    }
-
-    fn draws_fluid(&self) -> bool {
-        true
-    }
-
-    fn take_level_request(&mut self) -> Option<std::path::PathBuf> {
-        self.level_request.take()
-    }
-
-    fn status(&self) -> Option<String> {
-        let f = self.fluid.as_ref()?;
-        let r = self.times.report;
-        Some(format!(
-            "{} particles · {} sub-steps of {:.2} ms · t = {:.2} s",
-            f.len(),
-            r.substeps,
-            r.substep_dt * 1e3,
-            f.time()
-        ))
     }
 }

@@ -13,10 +13,7 @@ pub const BUILTIN_PREFIX: &str = "builtin:";
 /// runs from or is installed.
 pub const BUILTIN_LEVELS: [(&str, &str); 4] = [
     ("canal", include_str!("../../levels/canal.ron")),
-    (
-        "dam_break",
-        include_str!("../../levels/dam_break.ron"),
-    ),
+    ("dam_break", include_str!("../../levels/dam_break.ron")),
     ("harbour", include_str!("../../levels/harbour.ron")),
     ("pool", include_str!("../../levels/pool.ron")),
 ];
