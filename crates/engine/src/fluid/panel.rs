@@ -148,10 +148,7 @@ fn contents(
                     if let Some(s) = &t.surface_gpu_ms {
                         render.extend(onde_water::PREPASSES.iter().copied().zip(s.iter().copied()));
                     }
-                    render.extend(
-                        t.see_through_gpu_ms
-                            .map(|ms| ("render::fluid_composite", ms)),
-                    );
+                    render.extend(t.see_through_gpu_ms.map(|ms| ("water::composite", ms)));
                     for (name, ms) in render {
                         ui.label(format!("{name} (per frame)"));
                         ui.label(format!("{ms:.3} ms"));

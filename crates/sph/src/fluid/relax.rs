@@ -93,6 +93,11 @@ impl Fluid {
     /// stays at zero and the next `step` starts from rest. The external
     /// forces are cleared (set them again after). Call it after
     /// `set_colliders`, so water beside a collider relaxes too.
+    ///
+    /// Unlike [`Fluid::step`], it records and submits its own command
+    /// buffers (a few hundred sub-steps, in submissions of at most
+    /// [`crate::MAX_SUBSTEPS`]): call it once after building, outside a
+    /// frame's encoder.
     pub fn relax(&mut self) {
         let (count, coast) = relax_schedule(self.params.solver);
         if count == 0 || self.n == 0 {

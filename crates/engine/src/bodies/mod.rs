@@ -6,23 +6,25 @@
 //! "Floating bodies".
 
 use glam::{Quat, Vec3};
-use onde_sph::{BodyForces, Fluid, FluidError, FluidParams, StepPlan};
+use onde_sph::{BodyForces, FluidParams};
 use rapier3d::glamx;
 use rapier3d::prelude::*;
 
 use crate::level::{Body, MeshKind};
 use crate::scene::{EntityId, Scene};
 
+mod shapes;
+mod state;
+mod world;
+
+use shapes::{drag_force, waterplane};
+
+pub use state::BodyState;
+pub use world::{BodyWorld, advance_bodies};
+
 /// Thickness of the rapier walls around the container (m): thick enough
 /// that no body crosses one in a frame.
 const WALL: f32 = 1.0;
-/// The drag spring's natural frequency (Hz) and damping ratio: critically
-/// damped, so a dragged body follows the cursor without ringing.
-const DRAG_HZ: f32 = 2.5;
-const DRAG_DAMPING: f32 = 1.0;
-/// The most the drag spring may accelerate a body (m/s²), so a fling
-/// across the screen cannot launch it through a wall.
-const DRAG_MAX_ACCEL: f32 = 150.0;
 /// The longest rapier step (s): a frame is cut into steps this short, so
 /// a ball thrown at the floor at 5 m/s sinks into it by about 1 mm before
 /// the contact holds it (at one 1/60 s step: 6 mm).
@@ -39,57 +41,6 @@ fn g(a: glamx::Vec3) -> Vec3 {
 }
 fn q(a: Quat) -> glamx::Quat {
     glamx::Quat::from_array(a.to_array())
-}
-
-/// One dynamic body's state, as `--stats` reports it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BodyState {
-    pub name: String,
-    pub position: Vec3,
-    /// Unit quaternion (x, y, z, w), body → world.
-    pub orientation: Quat,
-    pub velocity: Vec3,
-    pub angular_velocity: Vec3,
-    /// kg: its own, without the water it carries along.
-    pub mass: f32,
-    /// The fluid's mean force on it now acting (N).
-    pub fluid_force: Vec3,
-}
-
-impl BodyState {
-    /// A JSON object.
-    pub fn json(&self) -> String {
-        let a = |v: &[f32]| {
-            v.iter()
-                .map(|x| format!("{x:.6}"))
-                .collect::<Vec<_>>()
-                .join(",")
-        };
-        format!(
-            "{{\"name\":{},\"position\":[{}],\"orientation\":[{}],\"velocity\":[{}],\"angular_velocity\":[{}],\"fluid_force\":[{}]}}",
-            json_string(&self.name),
-            a(&self.position.to_array()),
-            a(&self.orientation.to_array()),
-            a(&self.velocity.to_array()),
-            a(&self.angular_velocity.to_array()),
-            a(&self.fluid_force.to_array()),
-        )
-    }
-}
-
-/// `s` as a JSON string (names are printable: the level checks them).
-fn json_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
 }
 
 /// The rapier world of a level.
@@ -473,91 +424,5 @@ impl Bodies {
                 })
             })
             .collect()
-    }
-}
-
-/// The area of a body's section at the waterline (m²), from `afloat`, the
-/// share of it under water: a sphere's where the cap of that volume ends, a
-/// box's its shadow along `down` (its section when upright, an upper bound
-/// when tilted). Zero in the air and wholly under water, where buoyancy
-/// does not change with depth.
-fn waterplane(shape: MeshKind, rotation: Quat, down: Vec3, afloat: f32) -> f32 {
-    if !(afloat > 0.0 && afloat < 1.0) {
-        return 0.0;
-    }
-    match shape {
-        MeshKind::Sphere { radius } => {
-            // a cap of depth x r holds x² (3 − x) / 4 of the ball
-            let (mut lo, mut hi) = (0.0f32, 2.0f32);
-            for _ in 0..24 {
-                let x = 0.5 * (lo + hi);
-                if x * x * (3.0 - x) / 4.0 < afloat {
-                    lo = x;
-                } else {
-                    hi = x;
-                }
-            }
-            let x = 0.5 * (lo + hi);
-            std::f32::consts::PI * radius * radius * x * (2.0 - x)
-        }
-        MeshKind::Box { half_extents: h } => {
-            let d = (rotation.inverse() * down).abs();
-            4.0 * (h.y * h.z * d.x + h.x * h.z * d.y + h.x * h.y * d.z)
-        }
-        MeshKind::Plane { .. } => 0.0,
-    }
-}
-
-/// The drag spring's force: critically damped towards `offset` (target −
-/// centre), gravity held, capped at [`DRAG_MAX_ACCEL`].
-fn drag_force(mass: f32, gravity: Vec3, offset: Vec3, velocity: Vec3) -> Vec3 {
-    let w = std::f32::consts::TAU * DRAG_HZ;
-    let a = w * w * offset - 2.0 * DRAG_DAMPING * w * velocity - gravity;
-    mass * a.clamp_length_max(DRAG_MAX_ACCEL)
-}
-
-/// One frame of the coupled world: the bodies advance by exactly the time
-/// `plan` simulates, under the fluid forces last read back (waiting for
-/// them if the GPU is still on the previous frame); then their poses become
-/// the fluid's colliders. Call before `fluid.step_planned(plan)`.
-pub fn advance_bodies(
-    fluid: &mut Fluid,
-    bodies: &mut Bodies,
-    scene: &mut Scene,
-    plan: StepPlan,
-) -> Result<(), FluidError> {
-    bodies.follow(fluid.params());
-    if let Some(forces) = fluid.body_forces() {
-        bodies.receive(forces);
-    }
-    bodies.step(scene, plan.simulated());
-    fluid.set_colliders(&scene.colliders())
-}
-
-/// A level's scene and its bodies, for runs without a window.
-pub struct BodyWorld {
-    pub scene: Scene,
-    pub bodies: Bodies,
-}
-
-impl BodyWorld {
-    /// The bodies of `scene`, in the fluid of `params` (gravity, density).
-    pub fn new(scene: Scene, params: &FluidParams) -> Self {
-        Self {
-            bodies: Bodies::new(&scene, params),
-            scene,
-        }
-    }
-
-    /// Plans a frame of `dt` ([`Fluid::plan`]) and advances the bodies by
-    /// it ([`advance_bodies`]); hand the plan to `fluid.step_planned`.
-    pub fn advance(&mut self, fluid: &mut Fluid, dt: f32) -> Result<StepPlan, FluidError> {
-        let plan = fluid.plan(dt);
-        advance_bodies(fluid, &mut self.bodies, &mut self.scene, plan)?;
-        Ok(plan)
-    }
-
-    pub fn states(&self) -> Vec<BodyState> {
-        self.bodies.states(&self.scene)
     }
 }
