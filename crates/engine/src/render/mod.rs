@@ -15,10 +15,12 @@
 
 pub mod builders;
 pub mod geometry;
+mod layers;
 mod meshes;
 mod pipelines;
 pub mod shaders;
 pub mod uniforms;
+mod upload;
 
 use glam::Vec4;
 use onde_gpu::bindings;
@@ -27,6 +29,7 @@ use crate::camera::Camera;
 use crate::level::MeshKind;
 use crate::scene::Scene;
 use builders::{UniformBlock, render_target};
+pub use layers::{Backdrop, FrameContext, Layers, depth_loads};
 use meshes::UnitMeshes;
 use pipelines::ScenePipelines;
 pub use uniforms::{CameraUniform, Lighting, LineVertex, ObjectUniform};
@@ -35,65 +38,6 @@ pub use uniforms::{CameraUniform, Lighting, LineVertex, ObjectUniform};
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Samples per pixel when the colour format allows it.
 pub const PREFERRED_SAMPLES: u32 = 4;
-
-/// What a frame draws beside the scene: opaque things inside the main pass,
-/// and optionally a see-through layer that reads the opaque scene behind it.
-#[allow(unused_variables)]
-pub trait Layers {
-    /// Inside the main pass, after the entities (MSAA, depth-tested).
-    fn opaque(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
-    /// Whether this frame has a see-through layer.
-    fn see_through(&self) -> bool {
-        false
-    }
-    /// After the main pass: passes of the layer's own that read the backdrop.
-    fn prepare_see_through(
-        &mut self,
-        encoder: &mut wgpu::CommandEncoder,
-        ctx: &FrameContext,
-        backdrop: &Backdrop,
-    ) {
-    }
-    /// The second pass, over the opaque scene (the main pass's samples, or
-    /// the backdrop copied onto the target): at [`Renderer::sample_count`],
-    /// with the main pass's depth attached read-only (test against it with
-    /// `depth_write_enabled` off).
-    fn draw_see_through(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
-}
-
-/// Whether shaders may load from the main pass's depth. Not on OpenGL: its
-/// shading language cannot load from a depth texture, and llvmpipe draws a
-/// multisampled depth made sampleable all white; there the depth is not
-/// made sampleable and see-through layers rely on the depth test alone.
-pub fn depth_loads(device: &wgpu::Device) -> bool {
-    device.adapter_info().backend != wgpu::Backend::Gl
-}
-
-/// The opaque scene, resolved, as a see-through layer reads it.
-pub struct Backdrop<'a> {
-    /// Colour, one sample per pixel, of [`Renderer::color_format`].
-    pub color: &'a wgpu::TextureView,
-    /// Depth ([`DEPTH_FORMAT`]) at [`Renderer::sample_count`] samples; not
-    /// bindable on OpenGL.
-    pub depth: &'a wgpu::TextureView,
-    /// Changes whenever the two views are new (a resize).
-    pub generation: u64,
-}
-
-/// What the layers get inside the main pass.
-pub struct FrameContext<'a> {
-    /// Group 0: [`CameraUniform`], layout [`Renderer::camera_layout`].
-    pub camera_bind_group: &'a wgpu::BindGroup,
-    pub camera_uniform: &'a CameraUniform,
-    pub camera: &'a Camera,
-    /// Target size (px).
-    pub size: (u32, u32),
-    pub color_format: wgpu::TextureFormat,
-    pub depth_format: wgpu::TextureFormat,
-    pub sample_count: u32,
-    /// GPU milliseconds of a recent main pass (timestamp queries), if any.
-    pub render_gpu_ms: Option<f32>,
-}
 
 struct Targets {
     size: (u32, u32),
@@ -254,29 +198,6 @@ impl Renderer {
         self.see_through_timer.as_ref()?.latest()?.first().copied()
     }
 
-    /// One [`ObjectUniform`] slot per entity, bound at a dynamic offset.
-    fn object_resources(
-        device: &wgpu::Device,
-        layout: &wgpu::BindGroupLayout,
-        stride: u64,
-        capacity: usize,
-    ) -> (wgpu::Buffer, wgpu::BindGroup) {
-        let buffer =
-            bindings::uniform_buffer(device, "render::object uniforms", stride * capacity as u64);
-        let resource = bindings::slot(&buffer, size_of::<ObjectUniform>() as u64);
-        let group = bindings::group(device, "render::object bind group", layout, [resource]);
-        (buffer, group)
-    }
-
-    fn line_resources(device: &wgpu::Device, capacity: usize) -> wgpu::Buffer {
-        device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("render::line vertices"),
-            size: (capacity * size_of::<LineVertex>()) as u64,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        })
-    }
-
     /// Layout of group 0 ([`CameraUniform`]) for pipelines drawn in `extra`.
     pub fn camera_layout(&self) -> &wgpu::BindGroupLayout {
         &self.camera.layout
@@ -333,60 +254,6 @@ impl Renderer {
     pub fn camera_uniform(&self, camera: &Camera, size: (u32, u32)) -> CameraUniform {
         let time = self.start.elapsed().as_secs_f32();
         CameraUniform::new(camera, size, &self.lighting, time)
-    }
-
-    fn upload_objects(&mut self, scene: &Scene) {
-        let n = scene.entities.len();
-        if n > self.object_capacity {
-            self.object_capacity = n.next_power_of_two();
-            let (buffer, bind_group) = Self::object_resources(
-                &self.device,
-                &self.object_layout,
-                self.object_stride,
-                self.object_capacity,
-            );
-            self.object_buffer = buffer;
-            self.object_bind_group = bind_group;
-        }
-        let stride = self.object_stride as usize;
-        self.object_staging.clear();
-        self.object_staging.resize(stride * n, 0);
-        for (i, e) in scene.entities.iter().enumerate() {
-            let u = ObjectUniform::new(e, scene.highlighted.is_some_and(|h| h.0 == i));
-            self.object_staging[i * stride..i * stride + size_of::<ObjectUniform>()]
-                .copy_from_slice(bytemuck::bytes_of(&u));
-        }
-        if n > 0 {
-            self.queue
-                .write_buffer(&self.object_buffer, 0, &self.object_staging);
-        }
-    }
-
-    fn upload_lines(&mut self, scene: &Scene) -> u32 {
-        let mut lines = Vec::new();
-        if self.show_container {
-            LineVertex::box_edges(
-                &mut lines,
-                scene.container.min,
-                scene.container.max,
-                self.container_color,
-            );
-        }
-        if self.show_fluid_blocks {
-            for b in &scene.fluid_blocks {
-                LineVertex::box_edges(&mut lines, b.min, b.max, self.fluid_block_color);
-            }
-        }
-        if lines.is_empty() {
-            return 0;
-        }
-        if lines.len() > self.line_capacity {
-            self.line_capacity = lines.len().next_power_of_two();
-            self.line_buffer = Self::line_resources(&self.device, self.line_capacity);
-        }
-        self.queue
-            .write_buffer(&self.line_buffer, 0, bytemuck::cast_slice(&lines));
-        lines.len() as u32
     }
 
     /// Draws `scene` from `camera` into `target` (of [`Renderer::color_format`]
