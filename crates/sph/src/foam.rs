@@ -16,6 +16,12 @@ use crate::layout;
 use crate::shaders::{self, compute_pipeline};
 
 /// How diffuse particles are born, move and die.
+///
+/// ```
+/// let foam = onde_sph::FoamSettings { capacity: 20_000, ..Default::default() };
+/// assert!(foam.validate().is_ok());
+/// // fluid.set_foam(Some(foam))?
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FoamSettings {
     /// Slots in the ring: the most that live at once.

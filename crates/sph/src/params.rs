@@ -57,6 +57,18 @@ pub enum Solver {
 }
 
 /// Physical and numerical parameters of a fluid, in SI units.
+///
+/// ```
+/// use glam::Vec3;
+/// use onde_sph::{Aabb, FluidParams};
+/// let params = FluidParams {
+///     particle_spacing: 0.02,
+///     container: Aabb::new(Vec3::ZERO, Vec3::new(1.0, 0.6, 0.5)),
+///     ..FluidParams::default()
+/// };
+/// let derived = params.derive().unwrap(); // a bad value is named here
+/// assert!(derived.mass > 0.0); // kg per particle
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FluidParams {

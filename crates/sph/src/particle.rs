@@ -6,6 +6,12 @@ use crate::FluidError;
 pub const MAX_COLLIDERS: usize = 64;
 
 /// Initial state of one particle (SI units: m, m/s).
+///
+/// ```
+/// use glam::Vec3;
+/// let p = onde_sph::Particle { position: Vec3::new(0.1, 0.2, 0.1), velocity: Vec3::ZERO };
+/// assert!(onde_sph::Aabb::new(Vec3::ZERO, Vec3::ONE).contains(p.position));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Particle {
     /// Position (m), inside the container.
@@ -47,6 +53,14 @@ pub enum ColliderShape {
 /// interpolate its centre from `prev_center` to `center`, and `velocity`
 /// plus `angular_velocity` × (x − centre) is what the fluid's
 /// no-penetration and friction are relative to at x.
+///
+/// ```
+/// use glam::{Quat, Vec3};
+/// use onde_sph::{Collider, ColliderShape};
+/// let rock = Collider::fixed(ColliderShape::Sphere { radius: 0.1 }, Vec3::new(0.5, 0.1, 0.4), Quat::IDENTITY);
+/// assert_eq!(rock.prev_center, rock.center); // at rest
+/// // fluid.set_colliders(&[rock])?
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Collider {
     /// Its shape, about `center` in the local frame.
@@ -116,6 +130,14 @@ impl Collider {
 /// The interaction force: particles within `radius` of the ray from
 /// `origin` along `direction` are accelerated away from it (`strength` > 0,
 /// push) or towards it (< 0, pull), in m/s², fading linearly to the radius.
+///
+/// ```
+/// use glam::Vec3;
+/// // pull the water within 10 cm of a ray looking down -z towards it
+/// let pull = onde_sph::Pointer { origin: Vec3::new(0.5, 0.5, 2.0), direction: -Vec3::Z, radius: 0.1, strength: -40.0 };
+/// assert!(pull.strength < 0.0);
+/// // fluid.set_pointer(Some(pull))? each frame the player holds the button
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pointer {
     /// The ray's start (m).

@@ -53,6 +53,21 @@ struct Pipelines {
 }
 
 /// An SPH fluid living on the GPU.
+///
+/// ```no_run
+/// # fn run(device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(), onde_sph::FluidError> {
+/// let (params, particles) = onde_sph::setup::dam_break(8_000);
+/// let mut fluid = onde_sph::Fluid::new(device, queue, params, &particles)?;
+/// fluid.relax(); // once, before the first frame: submits on its own
+/// loop {
+///     let mut encoder = device.create_command_encoder(&Default::default());
+///     fluid.step(&mut encoder, 1.0 / 60.0); // records, blocks on nothing
+///     queue.submit([encoder.finish()]);
+///     fluid.fetch_timings(); // after every submission
+/// #   break;
+/// }
+/// # Ok(()) }
+/// ```
 pub struct Fluid {
     device: wgpu::Device,
     queue: wgpu::Queue,
