@@ -278,9 +278,12 @@ fn semantic_errors_are_invalid_with_a_message() {
     ));
 }
 
-/// An unrotated box's (or plane's) outward faces: (axis, side, plane
-/// coordinate, the face's extent along the other two axes).
-fn box_faces(e: &level::EntityDesc) -> Vec<(usize, i8, f32, [(f32, f32); 2])> {
+/// One outward face: (axis, side, plane coordinate, the face's extent
+/// along the other two axes).
+type Face = (usize, i8, f32, [(f32, f32); 2]);
+
+/// An unrotated box's (or plane's) outward faces.
+fn box_faces(e: &level::EntityDesc) -> Vec<Face> {
     let half = match e.mesh {
         MeshKind::Box { half_extents } => half_extents,
         MeshKind::Plane { half_size } => glam::Vec3::new(half_size.0, 0.0, half_size.1),

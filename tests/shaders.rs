@@ -78,7 +78,7 @@ fn check_folder(root: &Path, registry: &[Kernel], preludes: &[(&str, &str)]) {
     );
     for path in files {
         let rel = path
-            .strip_prefix(&root)
+            .strip_prefix(root)
             .unwrap()
             .to_string_lossy()
             .replace('\\', "/");

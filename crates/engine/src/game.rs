@@ -114,8 +114,8 @@ impl Game {
         self.hook.update(encoder, &mut frame);
     }
 
-    /// Draws the scene, and the hook's layers (see [`FluidHook::draw`] and
-    /// [`FluidHook::see_through`]).
+    /// Draws the scene, and the hook's layers (see
+    /// [`Layers`](crate::render::Layers), which every [`FluidHook`] is).
     pub fn render(
         &mut self,
         renderer: &mut Renderer,

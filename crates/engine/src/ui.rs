@@ -1,6 +1,6 @@
 //! The egui layer: the on-screen overlay, and the one place panels are
 //! built ([`build_panels`]); the fluid adds its own through
-//! [`FluidHook::ui`](crate::hook::FluidHook::ui).
+//! [`FluidHook::ui`].
 
 use winit::window::Window;
 

@@ -11,7 +11,7 @@ use glam::Vec3;
 
 use onde_gpu::bindings::{self, storage};
 
-use crate::layout::{self, COLLIDERS_BINDING, colliders_entry};
+use crate::layout::{self, Binding, COLLIDERS_BINDING, colliders_entry};
 use crate::shaders::{self, compute_pipeline, compute_pipeline_with};
 use crate::{MAX_COLLIDERS, Solver};
 
@@ -115,17 +115,17 @@ impl BodyCoupling {
         // only the bindings these passes use: nine storage buffers fit
         // every adapter, where the whole group's fourteen plus three would not
         let stored = [
-            (3, inputs.ext_forces),
-            (5, inputs.order),
-            (6, inputs.sorted_pos),
-            (7, inputs.sorted_vel),
-            (8, inputs.sorted_state),
-            (9, inputs.sorted_accel),
-            (17, &partials),
-            (18, &impulses),
+            (Binding::ExtForces, inputs.ext_forces),
+            (Binding::Order, inputs.order),
+            (Binding::SortedPos, inputs.sorted_pos),
+            (Binding::SortedVel, inputs.sorted_vel),
+            (Binding::SortedState, inputs.sorted_state),
+            (Binding::SortedAccel, inputs.sorted_accel),
+            (Binding::BodyPartials, &partials),
+            (Binding::BodyImpulses, &impulses),
         ];
         let mut entries: Vec<_> = layout::sim_params_entries().into();
-        entries.extend(stored.iter().map(|(b, _)| storage(*b, false)));
+        entries.extend(stored.iter().map(|(b, _)| storage(b.at(), false)));
         entries.push(colliders_entry());
         let layout = bindings::layout(device, "sph::bodies", &entries);
         let mut resources: Vec<_> = layout::sim_params_resources(inputs.params).into();
@@ -134,7 +134,7 @@ impl BodyCoupling {
             resource: inputs.colliders.as_entire_binding(),
         });
         resources.extend(stored.iter().map(|(b, buf)| wgpu::BindGroupEntry {
-            binding: *b,
+            binding: b.at(),
             resource: buf.as_entire_binding(),
         }));
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {

@@ -1,8 +1,9 @@
 //! `#[repr(C)]` mirrors of the WGSL structs; `tests/shaders.rs` checks them
 //! against naga's layout of the shaders.
 //!
-//! Not part of Onde's API: public for onde-engine and Onde's tests (the
-//! GPU-against-twin comparisons), hidden from the docs, free to change.
+//! Not part of Onde's API: public only with the `internals` feature, which
+//! Onde's own tests and benchmarks turn on (the GPU-against-twin
+//! comparisons); free to change.
 
 #![allow(missing_docs)]
 

@@ -1,7 +1,8 @@
 //! CPU copies of the kernel functions in `shaders/sph/common.wgsl`.
 //!
-//! Not part of Onde's API: public for onde-engine and Onde's tests (the
-//! GPU-against-twin comparisons), hidden from the docs, free to change.
+//! Not part of Onde's API: public only with the `internals` feature, which
+//! Onde's own tests and benchmarks turn on (the GPU-against-twin
+//! comparisons); free to change.
 
 #![allow(missing_docs)]
 

@@ -7,14 +7,45 @@ use onde_gpu::bindings::{slot, uniform};
 use crate::MAX_COLLIDERS;
 use crate::gpu_types::{GpuCollider, SimParams};
 
-/// Buffers bound at 1..=14 by the sph and dfsph passes
-/// (`shaders/sph/common.wgsl`, `shaders/dfsph/common.wgsl`): storage but for
-/// the colliders, a uniform array.
-pub(crate) const BUFFER_BINDINGS: u32 = 14;
-/// The colliders' binding: a uniform, which keeps the storage buffers of the
-/// solver's control passes (the buffers, `steer` and their own) at 15,
-/// within OpenGL's 16.
-pub(crate) const COLLIDERS_BINDING: u32 = 11;
+/// Where each of the fluid's buffers is bound in group 0: 1..=11 as in
+/// `shaders/sph/common.wgsl`, 12..=14 as in `shaders/dfsph/common.wgsl`,
+/// 17 and 18 the bodies' own (`shaders/sph/body_forces.wgsl`,
+/// `body_sum.wgsl`); 0 and [`STEER_BINDING`] are the parameter block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+pub(crate) enum Binding {
+    Positions = 1,
+    Velocities = 2,
+    ExtForces = 3,
+    Keys = 4,
+    Order = 5,
+    SortedPos = 6,
+    SortedVel = 7,
+    SortedState = 8,
+    SortedAccel = 9,
+    CellStart = 10,
+    /// A uniform, which keeps the storage buffers of the solver's control
+    /// passes (the buffers, `steer` and their own) at 15, within OpenGL's 16.
+    Colliders = 11,
+    Warm = 12,
+    SortedSolver = 13,
+    Solver = 14,
+    BodyPartials = 17,
+    BodyImpulses = 18,
+}
+
+impl Binding {
+    /// The binding's number.
+    pub(crate) const fn at(self) -> u32 {
+        self as u32
+    }
+}
+
+/// Buffers bound at 1..=14 by the sph and dfsph passes: storage but for the
+/// colliders, a uniform array.
+pub(crate) const BUFFER_BINDINGS: u32 = Binding::Solver.at();
+/// The colliders' binding.
+pub(crate) const COLLIDERS_BINDING: u32 = Binding::Colliders.at();
 /// Where every kernel also finds its sub-step's parameter block, as
 /// read-only storage (`steer` in `shaders/sph/common.wgsl`).
 pub(crate) const STEER_BINDING: u32 = BUFFER_BINDINGS + 1;
@@ -95,4 +126,49 @@ pub(crate) fn params_buffer(device: &wgpu::Device, label: &str, size: u64) -> wg
             | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Binding::{self, *};
+
+    /// Each [`Binding`] is where the WGSL declares its buffer.
+    #[test]
+    fn bindings_match_the_shaders() {
+        let wgsl = [
+            crate::shaders::SPH_COMMON,
+            crate::shaders::DFSPH_COMMON,
+            crate::shaders::BODY_SUM.source,
+        ]
+        .concat();
+        let named: [(Binding, &str); 16] = [
+            (Positions, "positions"),
+            (Velocities, "velocities"),
+            (ExtForces, "ext_forces"),
+            (Keys, "keys"),
+            (Order, "order"),
+            (SortedPos, "sorted_pos"),
+            (SortedVel, "sorted_vel"),
+            (SortedState, "sorted_state"),
+            (SortedAccel, "sorted_accel"),
+            (CellStart, "cell_start"),
+            (Colliders, "colliders"),
+            (Warm, "warm"),
+            (SortedSolver, "sorted_solver"),
+            (Solver, "solver"),
+            (BodyPartials, "body_partials"),
+            (BodyImpulses, "body_impulses"),
+        ];
+        for (binding, name) in named {
+            let declared = wgsl.lines().any(|l| {
+                l.starts_with(&format!("@group(0) @binding({}) ", binding.at()))
+                    && l.contains(&format!("> {name}:"))
+            });
+            assert!(declared, "{name} is not at binding {}", binding.at());
+        }
+        assert!(wgsl.contains(&format!(
+            "@binding({}) var<storage, read> steer",
+            super::STEER_BINDING
+        )));
+    }
 }

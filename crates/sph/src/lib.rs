@@ -7,6 +7,20 @@
 
 #![warn(missing_docs)]
 
+/// A module of the crate's insides: public with the `internals` feature
+/// (Onde's own tests and benchmarks compare the GPU's passes with the
+/// twin's through them), crate-private otherwise.
+macro_rules! internal {
+    (mod $name:ident;) => {
+        #[cfg(feature = "internals")]
+        #[doc(hidden)]
+        pub mod $name;
+        #[cfg(not(feature = "internals"))]
+        #[allow(dead_code, unused_imports)]
+        pub(crate) mod $name;
+    };
+}
+
 pub mod bodies;
 mod contract;
 pub mod cpu;
@@ -16,22 +30,17 @@ mod error;
 pub mod export;
 mod fluid;
 pub mod foam;
-#[doc(hidden)]
-pub mod gpu_types;
-#[doc(hidden)]
-pub mod kernel;
+internal! { mod gpu_types; }
+internal! { mod kernel; }
 mod layout;
-#[doc(hidden)]
 pub mod output;
 mod params;
 mod particle;
 mod readback;
 pub mod setup;
-#[doc(hidden)]
-pub mod shaders;
+internal! { mod shaders; }
 pub mod solver_stats;
-#[doc(hidden)]
-pub mod sort;
+internal! { mod sort; }
 mod stage;
 mod validate;
 

@@ -5,11 +5,8 @@
 //! output) is written in place, and its write errors are reported.
 //! Symbolic links are followed: the file they point to is replaced, not the
 //! link. Paths are checked with [`OutputPath::check`] before any work.
-//!
-//! Not part of Onde's API: public for onde-engine and Onde's tests (the
-//! GPU-against-twin comparisons), hidden from the docs, free to change.
-
-#![allow(missing_docs)]
+//! [`crate::export`] writes PLY frames through it; a host's signal handler
+//! calls [`interrupt`] and [`remove_pending`].
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};

@@ -76,7 +76,7 @@ pub struct Collider {
     /// rad/s, world frame.
     pub angular_velocity: Vec3,
     /// A dynamic body: the fluid's force and torque on it are summed on the
-    /// GPU each step ([`crate::Fluid::body_impulses`]). Coupled colliders
+    /// GPU each step ([`crate::Fluid::body_forces`]). Coupled colliders
     /// come first in the list.
     pub coupled: bool,
 }

@@ -2,8 +2,9 @@
 //! file it needs. File name = pipeline label: `sph::density` lives in
 //! `crates/sph/shaders/sph/density.wgsl`.
 //!
-//! Not part of Onde's API: public for onde-engine and Onde's tests (the
-//! GPU-against-twin comparisons), hidden from the docs, free to change.
+//! Not part of Onde's API: public only with the `internals` feature, which
+//! Onde's own tests and benchmarks turn on (the GPU-against-twin
+//! comparisons); free to change.
 
 #![allow(missing_docs)]
 

@@ -4,8 +4,9 @@
 //! output offsets, `sort::scatter` writes each pair to its slot. Nothing
 //! depends on the subgroup size or on workgroups waiting for each other.
 //!
-//! Not part of Onde's API: public for onde-engine and Onde's tests (the
-//! GPU-against-twin comparisons), hidden from the docs, free to change.
+//! Not part of Onde's API: public only with the `internals` feature, which
+//! Onde's own tests and benchmarks turn on (the GPU-against-twin
+//! comparisons); free to change.
 
 #![allow(missing_docs)]
 

@@ -1,7 +1,7 @@
 //! The windowed game: a winit 0.30 [`ApplicationHandler`] around a
-//! [`Game`]. The frame loop is in [`frame`] (input → camera → hook step →
-//! render → egui → present), the window's graphics in [`gfx`], the controls
-//! in [`keys`], level switching in [`levels`].
+//! [`Game`]. The frame loop is in `frame` (input → camera → hook step →
+//! render → egui → present), the window's graphics in `gfx`, the controls
+//! in `keys`, level switching in `levels`.
 
 mod frame;
 mod gfx;
@@ -88,7 +88,7 @@ pub fn run(options: AppOptions) -> anyhow::Result<()> {
     }
 }
 
-/// The windowed game. See [`App::frame`] for one frame.
+/// The windowed game. See `App::frame` for one frame.
 pub struct App {
     /// Level, scene, camera, pointer and fluid hook.
     pub game: Game,

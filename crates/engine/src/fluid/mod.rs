@@ -1,6 +1,6 @@
 //! The SPH fluid inside the game: built from each level ([`build`]),
 //! stepped and drawn by the hook ([`hook::SphHook`]), tuned from its panel
-//! ([`panel`]), drawn as a screen-space water surface (`onde_water`, as any
+//! (`panel`), drawn as a screen-space water surface (`onde_water`, as any
 //! embedder draws it) or as lit spheres ([`spheres`]).
 
 pub mod build;

@@ -10,7 +10,7 @@
 //! draws the layer over the main pass's samples (kept for it; without MSAA
 //! the backdrop is copied onto the target first, `render::backdrop`) and
 //! resolves into the target. The
-//! pipelines are in [`pipelines`], their shaders in [`shaders`], the
+//! pipelines are in `pipelines`, their shaders in [`shaders`], the
 //! uniforms in [`uniforms`].
 
 pub mod builders;

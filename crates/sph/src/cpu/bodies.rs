@@ -1,8 +1,9 @@
 //! The twin of `sph::body_forces` and `sph::body_sum`: what the fluid gave
 //! each coupled collider in one sub-step, from the sub-step's sorted arrays.
 //!
-//! Not part of Onde's API: public for onde-engine and Onde's tests (the
-//! GPU-against-twin comparisons), hidden from the docs, free to change.
+//! Not part of Onde's API: public only with the `internals` feature, which
+//! Onde's own tests and benchmarks turn on (the GPU-against-twin
+//! comparisons); free to change.
 
 #![allow(missing_docs)]
 

@@ -2,8 +2,9 @@
 //! the same arithmetic, pass by pass, in f32 with rayon, from the same
 //! [`SimParams`]. [`crate::cpu::CpuFluid`] runs them in the GPU's order.
 //!
-//! Not part of Onde's API: public for onde-engine and Onde's tests (the
-//! GPU-against-twin comparisons), hidden from the docs, free to change.
+//! Not part of Onde's API: public only with the `internals` feature, which
+//! Onde's own tests and benchmarks turn on (the GPU-against-twin
+//! comparisons); free to change.
 
 #![allow(missing_docs)]
 

@@ -1,8 +1,9 @@
 //! The twin of the grid passes: cell keys (`sph::hash`), the sort, cell
 //! ranges (`sph::ranges`) and the neighbour walk over the cells within 2h.
 //!
-//! Not part of Onde's API: public for onde-engine and Onde's tests (the
-//! GPU-against-twin comparisons), hidden from the docs, free to change.
+//! Not part of Onde's API: public only with the `internals` feature, which
+//! Onde's own tests and benchmarks turn on (the GPU-against-twin
+//! comparisons); free to change.
 
 #![allow(missing_docs)]
 

@@ -1,5 +1,5 @@
 //! The CPU twin: the same sub-step as the WGSL kernels, function by
-//! function, from the same [`SimParams`], in f32, with rayon. Tests check
+//! function, from the same `SimParams`, in f32, with rayon. Tests check
 //! every GPU stage against it; the benchmark uses it as the baseline.
 
 use glam::{Vec3, Vec4};
@@ -322,22 +322,30 @@ impl CpuFluid {
     }
 }
 
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 mod bodies;
-#[doc(hidden)]
-pub mod dfsph;
-#[doc(hidden)]
-pub mod foam;
+internal! { mod dfsph; }
+internal! { mod foam; }
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 mod grid;
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 mod passes;
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 mod walls;
 
-// the twin's passes, one function per kernel: for the tests that compare
-// them with the GPU's, not part of the API
+// the twin's passes, one function per kernel: public with the `internals`
+// feature, for the tests that compare them with the GPU's
+#[cfg(feature = "internals")]
 #[doc(hidden)]
 pub use bodies::{BodyInputs, body_impulses};
+#[cfg(not(feature = "internals"))]
+#[allow(unused_imports)]
+pub(crate) use {
+    bodies::{BodyInputs, body_impulses},
+    grid::*,
+    passes::*,
+    walls::*,
+};
+#[cfg(feature = "internals")]
 #[doc(hidden)]
-pub use grid::*;
-#[doc(hidden)]
-pub use passes::*;
-#[doc(hidden)]
-pub use walls::*;
+pub use {grid::*, passes::*, walls::*};

@@ -2,8 +2,9 @@
 //! (`sph::forces`), integration and the constraints every solver shares
 //! (`sph::integrate`), the pointer.
 //!
-//! Not part of Onde's API: public for onde-engine and Onde's tests (the
-//! GPU-against-twin comparisons), hidden from the docs, free to change.
+//! Not part of Onde's API: public only with the `internals` feature, which
+//! Onde's own tests and benchmarks turn on (the GPU-against-twin
+//! comparisons); free to change.
 
 #![allow(missing_docs)]
 

@@ -7,7 +7,9 @@ use wgpu::util::DeviceExt;
 
 use onde_gpu::bindings::{self, storage};
 
-use crate::layout::{self, BUFFER_BINDINGS, COLLIDERS_BINDING, COLLIDERS_BYTES, colliders_entry};
+use crate::layout::{
+    self, BUFFER_BINDINGS, Binding, COLLIDERS_BINDING, COLLIDERS_BYTES, colliders_entry,
+};
 use crate::solver_stats::HEAD_BYTES;
 use crate::{DerivedParams, MAX_SUBSTEPS, Particle};
 
@@ -120,32 +122,29 @@ impl Buffers {
             .chain(std::iter::once(steer))
             .collect();
         let layout = bindings::layout(device, "sph", &entries);
-        let storage_buffers = [
-            &self.positions,
-            &self.velocities,
-            &self.ext_forces,
-            &self.keys,
-            &self.order,
-            &self.sorted_pos,
-            &self.sorted_vel,
-            &self.sorted_state,
-            &self.sorted_accel,
-            &self.cell_start,
-            &self.colliders,
-            &self.warm,
-            &self.sorted_solver,
-            &self.solver,
+        let buffers = [
+            (Binding::Positions, &self.positions),
+            (Binding::Velocities, &self.velocities),
+            (Binding::ExtForces, &self.ext_forces),
+            (Binding::Keys, &self.keys),
+            (Binding::Order, &self.order),
+            (Binding::SortedPos, &self.sorted_pos),
+            (Binding::SortedVel, &self.sorted_vel),
+            (Binding::SortedState, &self.sorted_state),
+            (Binding::SortedAccel, &self.sorted_accel),
+            (Binding::CellStart, &self.cell_start),
+            (Binding::Colliders, &self.colliders),
+            (Binding::Warm, &self.warm),
+            (Binding::SortedSolver, &self.sorted_solver),
+            (Binding::Solver, &self.solver),
         ];
-        debug_assert_eq!(storage_buffers.len(), BUFFER_BINDINGS as usize);
+        debug_assert!(buffers.iter().zip(1..).all(|((b, _), i)| b.at() == i));
+        debug_assert_eq!(buffers.len(), BUFFER_BINDINGS as usize);
         let mut resources: Vec<_> = layout::sim_params_resources(&self.params).into();
-        resources.extend(
-            (1..)
-                .zip(storage_buffers)
-                .map(|(binding, b)| wgpu::BindGroupEntry {
-                    binding,
-                    resource: b.as_entire_binding(),
-                }),
-        );
+        resources.extend(buffers.map(|(binding, b)| wgpu::BindGroupEntry {
+            binding: binding.at(),
+            resource: b.as_entire_binding(),
+        }));
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("sph"),
             layout: &layout,

@@ -85,8 +85,8 @@ pub(crate) fn relax_setup(
 impl Fluid {
     /// Moves the particles, at rest, to where they read ρ0: sub-steps of
     /// the running solver with no gravity, viscosity or pointer
-    /// ([`relax_setup`]), the velocities and warm-start pressures cleared
-    /// after each (WCSPH: every [`WCSPH_COAST`]; [`relax_schedule`]), so
+    /// (`relax_setup`), the velocities and warm-start pressures cleared
+    /// after each (WCSPH: every [`WCSPH_COAST`]; `relax_schedule`), so
     /// only the position change remains. DFSPH's density solve is then a
     /// projection onto ρ ≤ ρ0, WCSPH's pressure force a damped descent on
     /// its elastic energy; free surfaces (ρ < ρ0) do not move. The time
