@@ -41,7 +41,16 @@ pub struct CpuStages {
 }
 
 /// The CPU twin of [`crate::Fluid`]: the same parameters, checks and
-/// sub-steps, run on the CPU.
+/// sub-steps, run on the CPU (rayon), no device needed.
+///
+/// ```
+/// use onde_sph::cpu::CpuFluid;
+/// let (params, particles) = onde_sph::setup::dam_break(500);
+/// let mut fluid = CpuFluid::new(params, &particles).unwrap();
+/// let substeps = fluid.step(1.0 / 60.0);
+/// assert!(substeps >= 1 && fluid.time() > 0.0);
+/// assert!(fluid.particles().iter().all(|p| p.position.is_finite()));
+/// ```
 pub struct CpuFluid {
     params: FluidParams,
     derived: DerivedParams,
