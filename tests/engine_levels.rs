@@ -307,36 +307,49 @@ fn box_faces(e: &level::EntityDesc) -> Vec<Face> {
     faces
 }
 
-/// The pool's blue fringe under its front wall: the floor's outer faces
-/// lay in the rims' planes and reached below them, so a 2 cm band of the
-/// floor's blue showed along every wall's foot (z-fighting where the faces
-/// met). No two differently coloured faces may share a plane and an area,
-/// and the walls reach the lawn.
-#[test]
-fn the_pool_has_no_coplanar_faces_of_two_colours_and_its_walls_meet_the_lawn() {
-    let levels = available_levels();
-    let (_, path) = levels.iter().find(|(n, _)| n == "pool").unwrap();
-    let level = load_level(path).unwrap();
+/// Two differently coloured faces that share a plane and an area: a seam
+/// that z-fights, or a strip of the one showing under the other.
+fn coplanar_faces(level: &level::Level) -> Option<String> {
     let faces: Vec<_> = level.entities.iter().map(|e| (e, box_faces(e))).collect();
     for (i, (e1, f1)) in faces.iter().enumerate() {
         for (e2, f2) in &faces[i + 1..] {
             if e1.color == e2.color {
                 continue;
             }
-            for (axis, side, at, r1) in f1 {
-                for (axis2, side2, at2, r2) in f2 {
+            // faces that look down sit on the ground, never seen
+            let seen = |&&(axis, side, ..): &&Face| !(axis == 1 && side < 0);
+            for (axis, side, at, r1) in f1.iter().filter(seen) {
+                for (axis2, side2, at2, r2) in f2.iter().filter(seen) {
                     let shared = |k: usize| r1[k].1.min(r2[k].1) - r1[k].0.max(r2[k].0);
                     let coplanar = axis == axis2 && side == side2 && (at - at2).abs() < 1e-5;
-                    assert!(
-                        !(coplanar && shared(0) > 1e-5 && shared(1) > 1e-5),
-                        "{} and {} share a face plane on axis {axis}",
-                        e1.name,
-                        e2.name
-                    );
+                    if coplanar && shared(0) > 1e-5 && shared(1) > 1e-5 {
+                        return Some(format!(
+                            "{}: {} and {} share a face plane on axis {axis}",
+                            level.name, e1.name, e2.name
+                        ));
+                    }
                 }
             }
         }
     }
+    None
+}
+
+/// The pool's blue fringe under its front wall: the floor's outer faces
+/// lay in the rims' planes and reached below them, so a 2 cm band of the
+/// floor's blue showed along every wall's foot (z-fighting where the faces
+/// met); the other levels had the same seams in darker colours. No level
+/// has two differently coloured faces in one plane, and the pool's walls
+/// reach the lawn.
+#[test]
+fn no_level_has_coplanar_faces_of_two_colours_and_the_pools_walls_meet_the_lawn() {
+    for (name, path) in available_levels() {
+        let level = load_level(&path).unwrap();
+        assert_eq!(coplanar_faces(&level), None, "{name}");
+    }
+    let levels = available_levels();
+    let (_, path) = levels.iter().find(|(n, _)| n == "pool").unwrap();
+    let level = load_level(path).unwrap();
     let lawn = level.entities.iter().find(|e| e.name == "lawn").unwrap();
     for rim in level.entities.iter().filter(|e| e.name.starts_with("rim")) {
         let MeshKind::Box { half_extents } = rim.mesh else {
