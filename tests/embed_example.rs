@@ -1,4 +1,4 @@
-//! The embedding example (`examples/embed.rs`: its own device, ground, box
+//! The embedding example (`examples/embed/`: its own device, ground, box
 //! and fluid, the water from `onde_water`) writes a screenshot in which the
 //! water shows over its ground. Its scene has no blue of its own (sand
 //! ground, terracotta box, grey sky), so blue-green pixels are water.
