@@ -2,6 +2,7 @@
 //! Shared by the test binaries: one device per binary, from the same helper
 //! users get. No adapter is a failure, never a skip.
 
+pub mod bodies;
 pub mod wcsph;
 
 use std::sync::OnceLock;
