@@ -86,17 +86,6 @@ impl Offscreen {
     }
 }
 
-/// Copies `texture` (mip 0, one layer, `texel` bytes per texel) out and
-/// returns its bytes row by row, without padding; waits for the GPU.
-pub fn read_texture(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    texture: &wgpu::Texture,
-    texel: u32,
-) -> anyhow::Result<Vec<u8>> {
-    Ok(onde_gpu::read_texture(device, queue, texture, texel)?)
-}
-
 /// Renders `frames` frames of `game` at 1/60 s each into a `size` texture
 /// and returns the last one.
 pub fn render_game(

@@ -172,3 +172,10 @@ pub const PARTICLE_INSTANCES: [Option<wgpu::VertexBufferLayout<'static>>; 2] = [
         attributes: &VELOCITY,
     }),
 ];
+
+/// Whether shaders on `device` may load from a depth texture. Not on
+/// OpenGL: its shading language cannot, and llvmpipe draws a multisampled
+/// depth made sampleable all white.
+pub fn depth_loads(device: &wgpu::Device) -> bool {
+    device.adapter_info().backend != wgpu::Backend::Gl
+}

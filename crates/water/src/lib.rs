@@ -63,7 +63,8 @@ use onde_gpu::render::UniformBlock;
 use onde_gpu::render::render_texture;
 use onde_gpu::timing::PassTimer;
 
-pub use pipelines::{composed_for, depth_loads};
+pub use onde_gpu::render::depth_loads;
+pub use pipelines::composed_for;
 pub use uniforms::{FluidView, SurfaceDebug, WaterStyle, WaterView};
 
 use pipelines::Pipelines;

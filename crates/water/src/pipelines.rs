@@ -2,7 +2,9 @@
 //! target format, a scene depth format and sample count.
 
 use onde_gpu::bindings;
-use onde_gpu::render::{PARTICLE_INSTANCES, PipelineSpec, depth_state, render_pipeline};
+use onde_gpu::render::{
+    PARTICLE_INSTANCES, PipelineSpec, depth_loads, depth_state, render_pipeline,
+};
 use onde_gpu::shader::{Kernel as Shader, module as shader_module};
 
 use crate::shaders;
@@ -31,12 +33,6 @@ pub fn composed_for(shader: &Shader, samples: u32, depth_loads: bool) -> String 
         );
     }
     source
-}
-
-/// Whether shaders on `device` can load from a depth texture (not on
-/// OpenGL).
-pub fn depth_loads(device: &wgpu::Device) -> bool {
-    device.adapter_info().backend != wgpu::Backend::Gl
 }
 
 pub(crate) struct Layouts {

@@ -30,14 +30,6 @@ pub trait Layers {
     fn draw_see_through(&mut self, pass: &mut wgpu::RenderPass<'_>, ctx: &FrameContext) {}
 }
 
-/// Whether shaders may load from the main pass's depth. Not on OpenGL: its
-/// shading language cannot load from a depth texture, and llvmpipe draws a
-/// multisampled depth made sampleable all white; there the depth is not
-/// made sampleable and see-through layers rely on the depth test alone.
-pub fn depth_loads(device: &wgpu::Device) -> bool {
-    device.adapter_info().backend != wgpu::Backend::Gl
-}
-
 /// The opaque scene, resolved, as a see-through layer reads it.
 pub struct Backdrop<'a> {
     /// Colour, one sample per pixel, of [`Renderer::color_format`](super::Renderer::color_format).
@@ -45,8 +37,6 @@ pub struct Backdrop<'a> {
     /// Depth ([`DEPTH_FORMAT`](super::DEPTH_FORMAT)) at [`Renderer::sample_count`](super::Renderer::sample_count) samples; not
     /// bindable on OpenGL.
     pub depth: &'a wgpu::TextureView,
-    /// Changes whenever the two views are new (a resize).
-    pub generation: u64,
 }
 
 /// What the layers get inside the main pass.

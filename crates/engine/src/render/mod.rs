@@ -29,8 +29,12 @@ use crate::camera::Camera;
 use crate::level::MeshKind;
 use crate::scene::Scene;
 use builders::{UniformBlock, render_target};
-pub use layers::{Backdrop, FrameContext, Layers, depth_loads};
+pub use layers::{Backdrop, FrameContext, Layers};
 use meshes::UnitMeshes;
+/// Whether shaders may load from the main pass's depth (not on OpenGL):
+/// where they cannot, the depth is not made sampleable and see-through
+/// layers rely on the depth test alone.
+pub use onde_gpu::render::depth_loads;
 use pipelines::ScenePipelines;
 pub use uniforms::{CameraUniform, Lighting, LineVertex, ObjectUniform};
 
@@ -47,7 +51,6 @@ struct Targets {
     /// The main pass's resolved colour when a see-through layer is drawn.
     backdrop: wgpu::TextureView,
     backdrop_group: wgpu::BindGroup,
-    generation: u64,
 }
 
 pub struct Renderer {
@@ -81,7 +84,6 @@ pub struct Renderer {
     timer: Option<onde_gpu::PassTimer>,
     /// GPU time of the see-through pass.
     see_through_timer: Option<onde_gpu::PassTimer>,
-    generation: u64,
 }
 
 fn sample_count_for(format: wgpu::TextureFormat, device: &wgpu::Device) -> u32 {
@@ -172,7 +174,6 @@ impl Renderer {
                 1,
                 "render::see-through timestamps",
             ),
-            generation: 0,
         }
     }
 
@@ -239,14 +240,12 @@ impl Renderer {
             &self.pipelines.backdrop_layout,
             [wgpu::BindingResource::TextureView(&backdrop)],
         );
-        self.generation += 1;
         self.targets = Some(Targets {
             size,
             depth,
             msaa,
             backdrop,
             backdrop_group,
-            generation: self.generation,
         });
     }
 
@@ -377,7 +376,6 @@ impl Renderer {
         let backdrop = Backdrop {
             color: &targets.backdrop,
             depth: &targets.depth,
-            generation: targets.generation,
         };
         layers.prepare_see_through(encoder, &ctx, &backdrop);
         let timer = self.see_through_timer.as_mut().filter(|t| t.can_time());
