@@ -4,9 +4,8 @@
 
 use glam::Vec3;
 
-use crate::fluid::gather::{GATHER_WIDTH, SAMPLED, WRITTEN, max_rows};
+use crate::fluid::gather::{GATHER_WIDTH, max_rows};
 use crate::gpu_types::MAX_NEIGHBOURS;
-use crate::layout::STORAGE_PER_STAGE;
 use crate::{
     Collider, DerivedParams, FluidError, FluidParams, MAX_COLLIDERS, Particle, Pointer, Solver,
     sort,
@@ -150,38 +149,21 @@ pub(crate) fn check_device(
     if count > max {
         return Err(FluidError::TooManyParticles { count, max });
     }
+    // the fixed limits (storage buffers, workgroup size, the neighbour
+    // textures' counts); then those that grow with the fluid
     crate::contract::check_minimum(limits, params.solver)?;
-    check_limit(
-        "max_storage_buffers_per_shader_stage",
-        STORAGE_PER_STAGE,
-        limits.max_storage_buffers_per_shader_stage as u64,
-    )?;
-    check_limit(
-        "max_compute_invocations_per_workgroup",
-        256,
-        limits.max_compute_invocations_per_workgroup as u64,
-    )?;
     check_limit(
         "max_storage_buffer_binding_size",
         4 * (derived.num_cells() as u64 + 1),
         limits.max_storage_buffer_binding_size,
     )?;
     if params.solver == Solver::Dfsph {
-        // the gather textures (crates/sph/src/fluid/gather.rs)
+        // the gather textures' rows (crates/sph/src/fluid/gather.rs; their
+        // width is in the minimum)
         check_limit(
             "max_texture_dimension_2d",
-            GATHER_WIDTH.max(max_rows(count as u32, MAX_NEIGHBOURS)) as u64,
+            max_rows(count as u32, MAX_NEIGHBOURS) as u64,
             limits.max_texture_dimension_2d as u64,
-        )?;
-        check_limit(
-            "max_sampled_textures_per_shader_stage",
-            SAMPLED as u64,
-            limits.max_sampled_textures_per_shader_stage as u64,
-        )?;
-        check_limit(
-            "max_storage_textures_per_shader_stage",
-            WRITTEN as u64,
-            limits.max_storage_textures_per_shader_stage as u64,
         )?;
     }
     Ok(())
