@@ -9,9 +9,9 @@ use std::sync::{Arc, Mutex};
 
 use glam::Vec3;
 
-use onde_gpu::bindings::{self, storage};
+use onde_gpu::bindings;
 
-use crate::layout::{self, Binding, COLLIDERS_BINDING, colliders_entry};
+use crate::layout::{self, Binding};
 use crate::shaders::{self, compute_pipeline, compute_pipeline_with};
 use crate::{MAX_COLLIDERS, Solver};
 
@@ -123,20 +123,10 @@ impl BodyCoupling {
             (Binding::SortedAccel, inputs.sorted_accel),
             (Binding::BodyPartials, &partials),
             (Binding::BodyImpulses, &impulses),
+            (Binding::Colliders, inputs.colliders),
         ];
-        let mut entries: Vec<_> = layout::sim_params_entries().into();
-        entries.extend(stored.iter().map(|(b, _)| storage(b.at(), false)));
-        entries.push(colliders_entry());
+        let (entries, resources) = layout::buffer_group(inputs.params, &stored);
         let layout = bindings::layout(device, "sph::bodies", &entries);
-        let mut resources: Vec<_> = layout::sim_params_resources(inputs.params).into();
-        resources.push(wgpu::BindGroupEntry {
-            binding: COLLIDERS_BINDING,
-            resource: inputs.colliders.as_entire_binding(),
-        });
-        resources.extend(stored.iter().map(|(b, buf)| wgpu::BindGroupEntry {
-            binding: b.at(),
-            resource: buf.as_entire_binding(),
-        }));
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("sph::bodies"),
             layout: &layout,

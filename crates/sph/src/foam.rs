@@ -9,10 +9,10 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-use onde_gpu::bindings::{self, storage};
+use onde_gpu::bindings;
 
 use crate::FluidError;
-use crate::layout;
+use crate::layout::{self, Binding};
 use crate::shaders::{self, compute_pipeline};
 
 /// How diffuse particles are born, move and die.
@@ -276,31 +276,16 @@ impl Foam {
         let uniform =
             bindings::uniform_buffer(device, "sph::foam params", size_of::<FoamParams>() as u64);
         let stored = [
-            (6, inputs.sorted_pos),
-            (7, inputs.sorted_vel),
-            (10, inputs.cell_start),
-            (21, &positions),
-            (22, &velocities),
-            (23, &head),
+            (Binding::SortedPos, inputs.sorted_pos),
+            (Binding::SortedVel, inputs.sorted_vel),
+            (Binding::CellStart, inputs.cell_start),
+            (Binding::FoamParams, &uniform),
+            (Binding::FoamPos, &positions),
+            (Binding::FoamVel, &velocities),
+            (Binding::FoamHead, &head),
         ];
-        let mut entries: Vec<_> = layout::sim_params_entries().into();
-        entries.push(bindings::uniform(
-            20,
-            wgpu::ShaderStages::COMPUTE,
-            false,
-            size_of::<FoamParams>() as u64,
-        ));
-        entries.extend(stored.iter().map(|(b, _)| storage(*b, false)));
+        let (entries, resources) = layout::buffer_group(inputs.params, &stored);
         let layout = bindings::layout(device, "sph::foam", &entries);
-        let mut resources: Vec<_> = layout::sim_params_resources(inputs.params).into();
-        resources.push(wgpu::BindGroupEntry {
-            binding: 20,
-            resource: uniform.as_entire_binding(),
-        });
-        resources.extend(stored.iter().map(|(b, buf)| wgpu::BindGroupEntry {
-            binding: *b,
-            resource: buf.as_entire_binding(),
-        }));
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("sph::foam"),
             layout: &layout,

@@ -2,15 +2,17 @@
 //! extended by `shaders/dfsph/common.wgsl`): where the sub-step's parameter
 //! block, the buffers and the colliders are bound, and the entries that say so.
 
-use onde_gpu::bindings::{slot, uniform};
+use onde_gpu::bindings::{slot, storage, uniform};
 
 use crate::MAX_COLLIDERS;
+use crate::foam::FoamParams;
 use crate::gpu_types::{GpuCollider, SimParams};
 
 /// Where each of the fluid's buffers is bound in group 0: 1..=11 as in
 /// `shaders/sph/common.wgsl`, 12..=14 as in `shaders/dfsph/common.wgsl`,
 /// 17 and 18 the bodies' own (`shaders/sph/body_forces.wgsl`,
-/// `body_sum.wgsl`); 0 and [`STEER_BINDING`] are the parameter block.
+/// `body_sum.wgsl`), 20..=23 the diffuse particles' (`foam_common.wgsl`);
+/// 0 and [`STEER_BINDING`] are the parameter block.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u32)]
 pub(crate) enum Binding {
@@ -32,6 +34,11 @@ pub(crate) enum Binding {
     Solver = 14,
     BodyPartials = 17,
     BodyImpulses = 18,
+    /// The diffuse particles' uniform (`shaders/sph/foam_common.wgsl`).
+    FoamParams = 20,
+    FoamPos = 21,
+    FoamVel = 22,
+    FoamHead = 23,
 }
 
 impl Binding {
@@ -44,8 +51,6 @@ impl Binding {
 /// Buffers bound at 1..=14 by the sph and dfsph passes: storage but for the
 /// colliders, a uniform array.
 pub(crate) const BUFFER_BINDINGS: u32 = Binding::Solver.at();
-/// The colliders' binding.
-pub(crate) const COLLIDERS_BINDING: u32 = Binding::Colliders.at();
 /// Where every kernel also finds its sub-step's parameter block, as
 /// read-only storage (`steer` in `shaders/sph/common.wgsl`).
 pub(crate) const STEER_BINDING: u32 = BUFFER_BINDINGS + 1;
@@ -56,14 +61,36 @@ pub(crate) const STORAGE_PER_STAGE: u64 = BUFFER_BINDINGS as u64 - 1 + 1 + 1;
 /// The colliders' uniform array (`MAX_COLLIDERS` in `shaders/sph/common.wgsl`).
 pub(crate) const COLLIDERS_BYTES: u64 = (size_of::<GpuCollider>() * MAX_COLLIDERS) as u64;
 
-/// The colliders' layout entry, shared by every pass that reads them.
-pub(crate) fn colliders_entry() -> wgpu::BindGroupLayoutEntry {
-    uniform(
-        COLLIDERS_BINDING,
-        wgpu::ShaderStages::COMPUTE,
-        false,
-        COLLIDERS_BYTES,
-    )
+/// The layout entry of `binding`: a uniform (the colliders' array, the
+/// diffuse particles' parameters), or a storage buffer.
+pub(crate) fn entry(binding: Binding) -> wgpu::BindGroupLayoutEntry {
+    let compute = wgpu::ShaderStages::COMPUTE;
+    match binding {
+        Binding::Colliders => uniform(binding.at(), compute, false, COLLIDERS_BYTES),
+        Binding::FoamParams => {
+            uniform(binding.at(), compute, false, size_of::<FoamParams>() as u64)
+        }
+        b => storage(b.at(), false),
+    }
+}
+
+/// A group's layout entries and resources for `buffers` bound at their
+/// [`Binding`]s, after the sub-step's parameter block on `params`.
+pub(crate) fn buffer_group<'a>(
+    params: &'a wgpu::Buffer,
+    buffers: &[(Binding, &'a wgpu::Buffer)],
+) -> (
+    Vec<wgpu::BindGroupLayoutEntry>,
+    Vec<wgpu::BindGroupEntry<'a>>,
+) {
+    let mut entries: Vec<_> = sim_params_entries().into();
+    entries.extend(buffers.iter().map(|(b, _)| entry(*b)));
+    let mut resources: Vec<_> = sim_params_resources(params).into();
+    resources.extend(buffers.iter().map(|(b, buf)| wgpu::BindGroupEntry {
+        binding: b.at(),
+        resource: buf.as_entire_binding(),
+    }));
+    (entries, resources)
 }
 
 /// The sub-step's parameter block bound again as read-only storage at a
@@ -139,9 +166,10 @@ mod tests {
             crate::shaders::SPH_COMMON,
             crate::shaders::DFSPH_COMMON,
             crate::shaders::BODY_SUM.source,
+            crate::shaders::FOAM_COMMON,
         ]
         .concat();
-        let named: [(Binding, &str); 16] = [
+        let named: [(Binding, &str); 20] = [
             (Positions, "positions"),
             (Velocities, "velocities"),
             (ExtForces, "ext_forces"),
@@ -158,6 +186,10 @@ mod tests {
             (Solver, "solver"),
             (BodyPartials, "body_partials"),
             (BodyImpulses, "body_impulses"),
+            (FoamParams, "foam"),
+            (FoamPos, "foam_pos"),
+            (FoamVel, "foam_vel"),
+            (FoamHead, "foam_head"),
         ];
         for (binding, name) in named {
             let declared = wgsl.lines().any(|l| {

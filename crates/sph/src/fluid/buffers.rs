@@ -5,11 +5,9 @@
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
-use onde_gpu::bindings::{self, storage};
+use onde_gpu::bindings;
 
-use crate::layout::{
-    self, BUFFER_BINDINGS, Binding, COLLIDERS_BINDING, COLLIDERS_BYTES, colliders_entry,
-};
+use crate::layout::{self, Binding, COLLIDERS_BYTES};
 use crate::solver_stats::HEAD_BYTES;
 use crate::{DerivedParams, MAX_SUBSTEPS, Particle};
 
@@ -113,15 +111,6 @@ impl Buffers {
     /// at binding 0 (dynamic offset), then the storage buffers in the order
     /// of `shaders/sph/common.wgsl`.
     pub fn bind(&self, device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::BindGroup) {
-        let [params, steer] = layout::sim_params_entries();
-        let entries: Vec<_> = std::iter::once(params)
-            .chain((1..=BUFFER_BINDINGS).map(|b| match b {
-                COLLIDERS_BINDING => colliders_entry(),
-                b => storage(b, false),
-            }))
-            .chain(std::iter::once(steer))
-            .collect();
-        let layout = bindings::layout(device, "sph", &entries);
         let buffers = [
             (Binding::Positions, &self.positions),
             (Binding::Velocities, &self.velocities),
@@ -138,13 +127,8 @@ impl Buffers {
             (Binding::SortedSolver, &self.sorted_solver),
             (Binding::Solver, &self.solver),
         ];
-        debug_assert!(buffers.iter().zip(1..).all(|((b, _), i)| b.at() == i));
-        debug_assert_eq!(buffers.len(), BUFFER_BINDINGS as usize);
-        let mut resources: Vec<_> = layout::sim_params_resources(&self.params).into();
-        resources.extend(buffers.map(|(binding, b)| wgpu::BindGroupEntry {
-            binding: binding.at(),
-            resource: b.as_entire_binding(),
-        }));
+        let (entries, resources) = layout::buffer_group(&self.params, &buffers);
+        let layout = bindings::layout(device, "sph", &entries);
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("sph"),
             layout: &layout,
