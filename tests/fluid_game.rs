@@ -10,7 +10,7 @@ use std::path::Path;
 use common::{assert_level_sane as assert_sane, gpu};
 use glam::Vec3;
 use onde_engine::bodies::BodyWorld;
-use onde_engine::fluid::{Controls, SizeOptions, SphHook, build_fluid};
+use onde_engine::fluid::{Controls, FluidOptions, SphHook, build_fluid};
 use onde_engine::headless::{HeadlessOptions, run_headless};
 use onde_engine::level::parse_level;
 use onde_engine::{FluidHook, InteractionState, Level, Scene, available_levels, load_level};
@@ -41,8 +41,9 @@ fn every_shipped_level_runs_headless() {
     for (name, path) in levels {
         let level = load_level(&path).unwrap();
         let scene = Scene::from_level(&level);
-        let size = SizeOptions {
+        let size = FluidOptions {
             particles: Some(1500),
+            ..Default::default()
         };
         let mut fluid = build_fluid(&g.device, &g.queue, &level, &scene, size).unwrap();
         let opts = HeadlessOptions {
@@ -160,7 +161,7 @@ fn radial_spread(strength: f32) -> (f32, f32) {
         ..level.clone()
     });
     let mut fluid =
-        build_fluid(&g.device, &g.queue, &level, &scene, SizeOptions::default()).unwrap();
+        build_fluid(&g.device, &g.queue, &level, &scene, FluidOptions::default()).unwrap();
     frames(&mut fluid, 20);
     let axis = Vec3::new(0.8, 0.0, 0.2);
     let radial = |p: Vec3| ((p - axis) * Vec3::new(1.0, 0.0, 1.0)).length();
@@ -203,7 +204,7 @@ fn headless_stats_and_exports_agree_with_the_particles() {
     let level = tank();
     let scene = Scene::from_level(&level);
     let mut fluid =
-        build_fluid(&g.device, &g.queue, &level, &scene, SizeOptions::default()).unwrap();
+        build_fluid(&g.device, &g.queue, &level, &scene, FluidOptions::default()).unwrap();
     let dir = std::env::temp_dir().join(format!("onde-headless-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let stats = dir.join("stats.jsonl");
@@ -214,7 +215,7 @@ fn headless_stats_and_exports_agree_with_the_particles() {
         export_dir: Some(dir.join("ply")),
         export_every: 10,
         stats: Some(stats.clone()),
-        size: SizeOptions::default(),
+        fluid: FluidOptions::default(),
     };
     let mut bodies = world(&fluid, &scene);
     let summary =
@@ -266,7 +267,7 @@ fn unwritable_export_folder_fails_before_anything_is_written() {
     let level = tank();
     let scene = Scene::from_level(&level);
     let mut fluid =
-        build_fluid(&g.device, &g.queue, &level, &scene, SizeOptions::default()).unwrap();
+        build_fluid(&g.device, &g.queue, &level, &scene, FluidOptions::default()).unwrap();
     let stats = std::env::temp_dir().join(format!("onde-stats-{}.jsonl", std::process::id()));
     let opts = HeadlessOptions {
         frames: 5,
@@ -274,7 +275,7 @@ fn unwritable_export_folder_fails_before_anything_is_written() {
         export_dir: Some("/proc/onde-cannot-write-here".into()),
         export_every: 1,
         stats: Some(stats.clone()),
-        size: SizeOptions::default(),
+        fluid: FluidOptions::default(),
     };
     let mut bodies = world(&fluid, &scene);
     let err =

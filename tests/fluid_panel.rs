@@ -11,7 +11,7 @@ use onde_engine::fluid::controls::{
     GRAVITY_RANGE, POINTER_RADIUS_RANGE, POINTER_STRENGTH_RANGE, SPACING_RANGE, STIFFNESS_RANGE,
     SUBSTEP_RANGE, VISCOSITY_RANGE,
 };
-use onde_engine::fluid::{Controls, SizeOptions, SphHook};
+use onde_engine::fluid::{Controls, FluidOptions, SphHook};
 use onde_engine::level::MeshKind;
 use onde_engine::{FluidHook, InteractionState, Scene, load_level};
 use onde_sph::ParticleState;
@@ -97,8 +97,9 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     // starting place every frame, a paddle through the water)
     let scene = std::cell::RefCell::new(Scene::from_level(&level));
     let controls = Controls {
-        size: SizeOptions {
+        fluid: FluidOptions {
             particles: Some(1200),
+            ..Default::default()
         },
         ..Controls::default()
     };

@@ -6,11 +6,11 @@ use std::path::Path;
 
 use glam::{Quat, Vec3};
 use onde_engine::bodies::BodyWorld;
-use onde_engine::fluid::{SizeOptions, build_fluid};
+use onde_engine::fluid::{FluidOptions, build_fluid};
 use onde_engine::level::parse_level;
 use onde_engine::{Level, Scene};
 use onde_sph::gpu_types::{GpuCollider, SimParams};
-use onde_sph::{Fluid, ParticleState};
+use onde_sph::{Fluid, ParticleState, Sim};
 
 use super::gpu;
 
@@ -30,10 +30,21 @@ pub fn frame(fluid: &mut Fluid, world: &mut BodyWorld, dt: f32) {
     g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
 }
 
+/// The level's fluid on the GPU's passes (the suites compare them with the
+/// twin) and its bodies.
 pub fn start(level: &Level) -> (Fluid, BodyWorld) {
+    start_on(level, Sim::Gpu)
+}
+
+/// As [`start`], the fluid stepped where `sim` says.
+pub fn start_on(level: &Level, sim: Sim) -> (Fluid, BodyWorld) {
     let g = gpu();
     let scene = Scene::from_level(level);
-    let fluid = build_fluid(&g.device, &g.queue, level, &scene, SizeOptions::default()).unwrap();
+    let options = FluidOptions {
+        sim,
+        ..Default::default()
+    };
+    let fluid = build_fluid(&g.device, &g.queue, level, &scene, options).unwrap();
     let world = BodyWorld::new(scene, fluid.params());
     (fluid, world)
 }

@@ -12,10 +12,11 @@ use std::process::ExitCode;
 use anyhow::Context as _;
 use clap::Parser;
 use onde_engine::bodies::BodyWorld;
-use onde_engine::fluid::{ColorMode, Controls, SizeOptions, SphHook, build_fluid};
+use onde_engine::fluid::{ColorMode, Controls, FluidOptions, SphHook, build_fluid};
 use onde_engine::headless::{HeadlessOptions, check_outputs, run_headless};
 use onde_engine::level::{MAX_LEVEL_PARTICLES, shown};
 use onde_engine::{AppOptions, DEFAULT_LEVEL, Scene, load_level, resolve_level};
+use onde_sph::Sim;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -78,9 +79,16 @@ struct Cli {
     /// With --headless: JSON lines of statistics, one per frame.
     #[arg(long, requires = "headless")]
     stats: Option<PathBuf>,
+    /// Where the simulation runs: gpu, cpu, or auto (the CPU on a software rasterizer such as lavapipe or llvmpipe, else the GPU). Default: ONDE_SIM, else auto.
+    #[arg(long, value_parser = parse_sim)]
+    sim: Option<Sim>,
     /// The water's colour: speed, density, water or pressure (the panel can change it).
     #[arg(long, default_value = "water", value_parser = parse_color)]
     color: ColorMode,
+}
+
+fn parse_sim(name: &str) -> Result<Sim, String> {
+    name.parse()
 }
 
 fn parse_color(name: &str) -> Result<ColorMode, String> {
@@ -183,18 +191,23 @@ fn printable_path(p: &std::path::Path) -> String {
 
 fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
     let size = (cli.width, cli.height);
+    let sim = match cli.sim {
+        Some(sim) => sim,
+        None => Sim::from_env()?,
+    };
     let controls = Controls {
-        size: SizeOptions {
+        fluid: FluidOptions {
             particles: cli.particles.map(|n| n as usize),
+            sim,
         },
         color_mode: cli.color,
         ..Controls::default()
     };
     if cli.soak {
-        return soak(&cli, controls.size);
+        return soak(&cli, controls.fluid);
     }
     if cli.headless {
-        return headless(&cli, &path, controls.size);
+        return headless(&cli, &path, controls.fluid);
     }
     if cli.frames.is_some() && cli.screenshot.is_none() {
         anyhow::bail!("--frames needs --screenshot (a PNG) or --headless");
@@ -264,7 +277,7 @@ fn check_soak_levels(names: &[String]) -> anyhow::Result<()> {
 
 /// `--headless --soak`: every level for `--soak-substeps` sub-steps, one
 /// summary line each; fails if any level went unsound.
-fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
+fn soak(cli: &Cli, size: FluidOptions) -> anyhow::Result<()> {
     let chosen = onde_engine::level::level_entries()
         .into_iter()
         .filter(|e| cli.soak_levels.is_empty() || cli.soak_levels.contains(&e.name));
@@ -276,6 +289,12 @@ fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
         let scene = Scene::from_level(&level);
         let mut fluid = build_fluid(&gpu.device, &gpu.queue, &level, &scene, size)
             .with_context(|| format!("building the fluid of {}", shown(&entry.path)))?;
+        eprintln!(
+            "{}: {} particles, simulated on the {}",
+            entry.name,
+            fluid.len(),
+            fluid.sim().name().to_uppercase()
+        );
         let bar = progress(
             cli.soak_substeps,
             "{prefix} {bar:30} {pos}/{len} sub-steps, {msg} [{elapsed} < {eta}]",
@@ -307,8 +326,16 @@ fn soak(cli: &Cli, size: SizeOptions) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Why the fluid runs where it does, for the start-up line.
+fn sim_reason(asked: Sim) -> &'static str {
+    match asked {
+        Sim::Auto => "auto: the CPU on a software rasterizer",
+        Sim::Gpu | Sim::Cpu => "as asked",
+    }
+}
+
 /// `--headless`: the fluid alone, with a progress bar and a closing summary.
-fn headless(cli: &Cli, path: &std::path::Path, size: SizeOptions) -> anyhow::Result<()> {
+fn headless(cli: &Cli, path: &std::path::Path, size: FluidOptions) -> anyhow::Result<()> {
     let frames = cli.frames.unwrap_or(1);
     let opts = HeadlessOptions {
         frames,
@@ -316,7 +343,7 @@ fn headless(cli: &Cli, path: &std::path::Path, size: SizeOptions) -> anyhow::Res
         export_dir: cli.export_dir.clone(),
         export_every: cli.export_every,
         stats: cli.stats.clone(),
-        size,
+        fluid: size,
     };
     // outputs are checked before the device opens and the fluid is built
     check_outputs(&opts)?;
@@ -331,9 +358,11 @@ fn headless(cli: &Cli, path: &std::path::Path, size: SizeOptions) -> anyhow::Res
             format!("building the fluid of {}{asked}", shown(path))
         })?;
     eprintln!(
-        "{}: {} particles on {}",
+        "{}: {} particles, simulated on the {} ({}), drawn on {}",
         level.name,
         fluid.len(),
+        fluid.sim().name().to_uppercase(),
+        sim_reason(size.sim),
         gpu.describe()
     );
     let bar = progress(

@@ -10,7 +10,7 @@ use onde_sph::output::OutputPath;
 use onde_sph::{Fluid, FluidError, SolverStats};
 
 use crate::bodies::{BodyState, BodyWorld};
-use crate::fluid::SizeOptions;
+use crate::fluid::FluidOptions;
 
 /// One line of `--stats`.
 #[derive(Clone, Debug, PartialEq)]
@@ -69,7 +69,7 @@ pub struct HeadlessOptions {
     pub export_dir: Option<PathBuf>,
     pub export_every: u32,
     pub stats: Option<PathBuf>,
-    pub size: SizeOptions,
+    pub fluid: FluidOptions,
 }
 
 /// The closing line of a headless run.

@@ -41,6 +41,7 @@ pub mod setup;
 internal! { mod shaders; }
 pub mod solver_stats;
 internal! { mod sort; }
+mod sim;
 mod stage;
 mod validate;
 
@@ -58,6 +59,7 @@ pub use params::{
 };
 pub use particle::{Collider, ColliderShape, MAX_COLLIDERS, Particle, ParticleState, Pointer};
 pub use readback::read_buffer;
+pub use sim::{Sim, is_software};
 pub use solver_stats::SolverStats;
 pub use stage::{DFSPH_STAGES, STAGES, Stage};
 pub use validate::{max_particles, max_particles_for};

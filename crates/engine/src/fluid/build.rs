@@ -2,16 +2,19 @@
 //! nobody starting inside a collider.
 
 use onde_sph::setup::{remove_inside, spacing_for_count};
-use onde_sph::{Fluid, FluidError, FluidParams, Particle};
+use onde_sph::{Fluid, FluidError, FluidParams, Particle, Sim};
 
 use crate::level::Level;
 use crate::scene::Scene;
 
-/// How the level's fluid is sized.
+/// How the level's fluid is built: its size, and where it runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SizeOptions {
+pub struct FluidOptions {
     /// About this many particles (the spacing follows); `None`: the level's.
     pub particles: Option<usize>,
+    /// Where the sub-steps run (`--sim`, `ONDE_SIM`): by default the CPU
+    /// backend on a software rasterizer, the GPU elsewhere.
+    pub sim: Sim,
 }
 
 /// The level's parameters and particles, with the size options applied and
@@ -21,7 +24,7 @@ pub struct SizeOptions {
 pub fn level_fluid(
     level: &Level,
     scene: &Scene,
-    size: SizeOptions,
+    size: FluidOptions,
 ) -> (FluidParams, Vec<Particle>) {
     let mut params = level.fluid_params();
     let colliders = scene.colliders();
@@ -74,10 +77,10 @@ pub fn build_fluid(
     queue: &wgpu::Queue,
     level: &Level,
     scene: &Scene,
-    size: SizeOptions,
+    size: FluidOptions,
 ) -> Result<Fluid, FluidError> {
     let (params, particles) = level_fluid(level, scene, size);
-    let mut fluid = Fluid::new(device, queue, params, &particles)?;
+    let mut fluid = Fluid::with_sim(device, queue, params, &particles, size.sim)?;
     fluid.set_colliders(&scene.colliders())?;
     fluid.relax();
     Ok(fluid)

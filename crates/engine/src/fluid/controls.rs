@@ -3,7 +3,7 @@
 
 use onde_sph::{DFSPH_STAGES, SolverStats, StepReport};
 
-use super::build::SizeOptions;
+use super::build::FluidOptions;
 use super::color::ColorMode;
 
 /// What the panel and the pointer can change, with the ranges the panel
@@ -20,7 +20,7 @@ pub struct Controls {
     pub pointer_radius: f32,
     /// Acceleration at the ray (m/s²).
     pub pointer_strength: f32,
-    pub size: SizeOptions,
+    pub fluid: FluidOptions,
 }
 
 impl Default for Controls {
@@ -32,7 +32,7 @@ impl Default for Controls {
             paused: false,
             pointer_radius: 0.15,
             pointer_strength: 40.0,
-            size: SizeOptions::default(),
+            fluid: FluidOptions::default(),
         }
     }
 }

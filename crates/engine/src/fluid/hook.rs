@@ -125,8 +125,15 @@ impl SphHook {
         // particles are placed around the level's colliders as they start,
         // then meet the colliders where they are now
         let scene = Scene::from_level(&level);
-        let mut fluid = build_fluid(device, queue, &level, &scene, self.controls.size)?;
+        let mut fluid = build_fluid(device, queue, &level, &scene, self.controls.fluid)?;
         fluid.set_colliders(&self.colliders)?;
+        log::info!(
+            "{}: {} particles, simulated on the {} (--sim {})",
+            level.name,
+            fluid.len(),
+            fluid.sim().name().to_uppercase(),
+            self.controls.fluid.sim
+        );
         self.fluid = Some(fluid);
         Ok(())
     }
@@ -141,11 +148,11 @@ impl SphHook {
         match fluid.set_params(params) {
             Err(FluidError::NeedsRebuild { .. }) => {
                 params.validate()?;
-                let previous = (self.fluid.take(), self.controls.size);
+                let previous = (self.fluid.take(), self.controls.fluid);
                 // an explicit spacing replaces a requested particle count
-                self.controls.size.particles = None;
+                self.controls.fluid.particles = None;
                 if let Err(e) = self.build(Some(params)) {
-                    (self.fluid, self.controls.size) = previous;
+                    (self.fluid, self.controls.fluid) = previous;
                     return Err(e);
                 }
                 Ok(())

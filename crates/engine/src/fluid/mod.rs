@@ -10,7 +10,7 @@ pub mod hook;
 mod panel;
 pub mod spheres;
 
-pub use build::{SizeOptions, build_fluid, level_fluid};
+pub use build::{FluidOptions, build_fluid, level_fluid};
 pub use color::ColorMode;
 pub use controls::{Controls, FrameTimes};
 pub use hook::{SphHook, pointer_force};

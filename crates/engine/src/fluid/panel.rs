@@ -89,7 +89,12 @@ fn contents(
     let t = input.times;
     let substeps = t.report.substeps.max(1) as f32;
     let gpu_sim: Option<f32> = t.stages.map(|s| s.iter().sum::<f32>() * substeps);
-    ui.label(format!("{count} particles, h = {:.1} mm", derived.h * 1e3));
+    let on_cpu = fluid.sim() == onde_sph::Sim::Cpu;
+    ui.label(format!(
+        "{count} particles, h = {:.1} mm, simulated on the {}",
+        derived.h * 1e3,
+        if on_cpu { "CPU" } else { "GPU" }
+    ));
     ui.label(format!(
         "{:.0} fps, {:.1} ms per frame",
         1e3 / t.frame_ms.max(1e-3),
@@ -98,6 +103,13 @@ fn contents(
     let surface_ms: f32 =
         t.surface_gpu_ms.iter().flatten().sum::<f32>() + t.see_through_gpu_ms.unwrap_or(0.0);
     match (gpu_sim, t.render_gpu_ms) {
+        (Some(sim), render) if on_cpu => ui.label(format!(
+            "CPU: simulation {sim:.1} ms; GPU: render {}",
+            render.map_or("not timed here".to_string(), |r| format!(
+                "{:.1} ms (scene {r:.1}, water {surface_ms:.1})",
+                r + surface_ms
+            ))
+        )),
         (Some(sim), Some(render)) => ui.label(format!(
             "GPU: simulation {sim:.1} ms, render {:.1} ms (scene {render:.1}, water {surface_ms:.1}); CPU recording {:.1} ms",
             render + surface_ms,
@@ -134,7 +146,12 @@ fn contents(
         ));
     }
     if let Some(stages) = t.stages {
-        egui::CollapsingHeader::new("GPU time per stage (one sub-step)")
+        let title = if on_cpu {
+            "CPU time per stage (mean sub-step)"
+        } else {
+            "GPU time per stage (one sub-step)"
+        };
+        egui::CollapsingHeader::new(title)
             .default_open(false)
             .show(ui, |ui| {
                 egui::Grid::new("stages").num_columns(2).show(ui, |ui| {

@@ -12,14 +12,6 @@ use rayon::prelude::*;
 
 use crate::gpu_types::SimParams;
 
-/// hash → sort → ranges: sorted keys, the particle in each sorted slot,
-/// and each cell's first slot.
-pub(crate) fn cell_order(sp: &SimParams, pos: &[Vec4]) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
-    let (keys, order) = sort_pairs(&hash(sp, pos));
-    let start = ranges(&keys, sp.grid_dims.iter().product());
-    (keys, order, start)
-}
-
 /// `sph::reorder`: `src` in sorted order.
 pub(crate) fn gather<T: Copy>(order: &[u32], src: &[T]) -> Vec<T> {
     order.iter().map(|&i| src[i as usize]).collect()

@@ -1,18 +1,17 @@
-//! The CPU twin: the same sub-step as the WGSL kernels, function by
-//! function, from the same `SimParams`, in f32, with rayon. Tests check
-//! every GPU stage against it; the benchmark uses it as the baseline.
+//! The CPU backend and twin: the same sub-step as the WGSL kernels,
+//! function by function, from the same `SimParams`, in f32, with rayon.
+//! Tests check every GPU stage against it; [`crate::Fluid`] runs it
+//! instead of the GPU passes where the adapter is a software rasterizer
+//! ([`crate::Sim`]).
 
 use glam::{Vec3, Vec4};
-use rayon::prelude::*;
 
-use self::dfsph::{Lists, Pass, SolveReport};
-use crate::dfsph::recorded_iterations;
-use crate::gpu_types::MAX_NEIGHBOURS;
-use crate::gpu_types::{GpuCollider, SimParams};
-use crate::params::substeps;
+use self::dfsph::SolveReport;
+use self::frame::CpuFoam;
+use crate::gpu_types::SimParams;
 use crate::validate::{validate_colliders, validate_forces, validate_particles, validate_pointer};
 use crate::{
-    Collider, DerivedParams, FluidError, FluidParams, Particle, ParticleState, Pointer, Solver,
+    BodyForces, Collider, DerivedParams, FluidError, FluidParams, Particle, ParticleState, Pointer,
     SolverStats,
 };
 
@@ -27,6 +26,11 @@ pub struct CpuStages {
     pub cell_start: Vec<u32>,
     /// (density (kg/m³), pressure (Pa)) per sorted slot.
     pub sorted_state: Vec<[f32; 2]>,
+    /// Positions per sorted slot (w: the density they last had), as the
+    /// sub-step's passes saw them.
+    pub sorted_pos: Vec<Vec4>,
+    /// External forces per sorted slot (N).
+    pub sorted_ext: Vec<Vec3>,
     /// Acceleration per sorted slot (m/s²; DFSPH: the non-pressure part).
     pub sorted_accel: Vec<Vec3>,
     /// DFSPH: the lists, (α, source, κ divergence, κ density) per slot, the
@@ -34,10 +38,14 @@ pub struct CpuStages {
     pub neighbours: Vec<u32>,
     /// DFSPH: (α, source, κ divergence, κ density) per sorted slot.
     pub sorted_solver: Vec<[f32; 4]>,
-    /// DFSPH: velocities per sorted slot after the density solve (m/s).
+    /// Velocities per sorted slot (m/s): DFSPH's after the density solve,
+    /// WCSPH's at the sub-step's start.
     pub sorted_vel: Vec<Vec3>,
     /// DFSPH: what the divergence and density solves did.
     pub solves: [SolveReport; 2],
+    /// Wall-clock milliseconds of each stage ([`crate::Stage::DFSPH`] or
+    /// [`crate::Stage::WCSPH`] order).
+    pub ms: Vec<f32>,
 }
 
 /// The CPU twin of [`crate::Fluid`]: the same parameters, checks and
@@ -66,6 +74,16 @@ pub struct CpuFluid {
     v_max: f32,
     /// DFSPH: what the last frame's solves did.
     stats: Option<SolverStats>,
+    /// What the coupled colliders received in the last frame.
+    body_forces: Option<BodyForces>,
+    /// Diffuse particles, when turned on.
+    foam: Option<CpuFoam>,
+    /// Mean wall-clock milliseconds per stage over the last frame.
+    timings: Option<Vec<f32>>,
+    /// DFSPH: the iteration caps of the last frame.
+    recorded: [u32; 2],
+    /// The last sub-step's parameters (the foam reads the fluid it left).
+    last_sp: Option<SimParams>,
     /// Arrays of the last sub-step.
     pub stages: CpuStages,
 }
@@ -91,13 +109,36 @@ impl CpuFluid {
                 .map(|p| p.velocity.length())
                 .fold(0.0, f32::max),
             stats: None,
+            body_forces: None,
+            foam: None,
+            timings: None,
+            last_sp: None,
+            recorded: crate::dfsph::recorded_iterations(None, &params),
             stages: CpuStages::default(),
         })
     }
 
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+    /// Whether the fluid has no particles.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+    /// The parameters in use.
+    pub fn params(&self) -> &FluidParams {
+        &self.params
+    }
     /// The quantities derived from the parameters.
     pub fn derived(&self) -> &DerivedParams {
         &self.derived
+    }
+    /// Changes the parameters [`crate::Fluid::set_params`] may change live.
+    pub fn set_params(&mut self, params: FluidParams) -> Result<(), FluidError> {
+        self.derived = crate::fluid::live_change(&self.params, &params)?;
+        self.params = params;
+        Ok(())
     }
     /// Simulated seconds since creation.
     pub fn time(&self) -> f64 {
@@ -107,14 +148,6 @@ impl CpuFluid {
     /// `None` before the first frame and for WCSPH.
     pub fn solver_stats(&self) -> Option<SolverStats> {
         self.stats
-    }
-
-    /// Sub-steps and their length for a frame of `dt`, as
-    /// [`crate::Fluid::substeps_for`] chooses them.
-    pub fn substeps_for(&self, dt: f32) -> (u32, f32) {
-        let push = self.pointer.map_or(0.0, |p| p.strength);
-        let bound = self.derived.substep_bound(self.v_max, push, dt);
-        substeps(dt, bound, self.params.max_substeps)
     }
 
     /// Replaces the solid colliders, checked as [`crate::Fluid::set_colliders`]
@@ -144,6 +177,12 @@ impl CpuFluid {
         Ok(())
     }
 
+    /// Positions (xyz, w = density) and velocities (xyz, w = pressure) in
+    /// input order, as [`crate::Fluid::positions_buffer`] holds them.
+    pub fn raw(&self) -> (&[Vec4], &[Vec4]) {
+        (&self.pos, &self.vel)
+    }
+
     /// Every particle's state, in input order.
     pub fn particles(&self) -> Vec<ParticleState> {
         self.pos
@@ -157,182 +196,12 @@ impl CpuFluid {
             })
             .collect()
     }
-
-    /// One frame of `dt` seconds, split into sub-steps exactly as
-    /// [`crate::Fluid::step`] splits it.
-    pub fn step(&mut self, dt: f32) -> u32 {
-        let (count, sub_dt) = self.substeps_for(dt);
-        let gpu: Vec<GpuCollider> = self.colliders.iter().map(GpuCollider::from).collect();
-        let mut stats = SolverStats::default();
-        let recorded = recorded_iterations(self.stats.as_ref(), &self.params);
-        for s in 0..count {
-            let mut sp = SimParams::new(
-                &self.params,
-                &self.derived,
-                self.pos.len() as u32,
-                gpu.len() as u32,
-                crate::validate::num_bodies(&self.colliders) as u32,
-                self.pointer,
-            );
-            sp.dt = sub_dt;
-            sp.max_speed = self.derived.speed_cap(sub_dt);
-            sp.substep_alpha = (s + 1) as f32 / count as f32;
-            sp.max_iterations = recorded[0];
-            sp.max_iterations_density = recorded[1];
-            match self.params.solver {
-                Solver::Wcsph => self.substep(&sp, &gpu),
-                Solver::Dfsph => {
-                    self.dfsph_substep(&sp, &gpu);
-                    stats.substeps += 1;
-                    for (k, r) in self.stages.solves.iter().enumerate() {
-                        stats.iterations[k] += r.iterations;
-                        stats.max_iterations[k] = stats.max_iterations[k].max(r.iterations);
-                        stats.max_error[k] = stats.max_error[k].max(r.error);
-                    }
-                    let fastest = self.vel.iter().map(|v| v.truncate().length());
-                    stats.max_speed = stats.max_speed.max(fastest.fold(0.0, f32::max));
-                }
-            }
-        }
-        if self.params.solver == Solver::Dfsph && count > 0 {
-            self.v_max = stats.max_speed;
-            self.stats = Some(stats);
-        }
-        for c in &mut self.colliders {
-            c.prev_center = c.center;
-            c.velocity = Vec3::ZERO;
-        }
-        self.time += (count as f32 * sub_dt) as f64;
-        count
-    }
-
-    /// [`crate::Fluid::relax`]'s twin: the same sub-steps from the same
-    /// parameters, the external forces cleared (as the GPU's are), the
-    /// velocities and warm starts cleared on the same schedule.
-    pub fn relax(&mut self) {
-        let (count, coast) = crate::fluid::relax_schedule(self.params.solver);
-        if count == 0 || self.pos.is_empty() {
-            return;
-        }
-        let (sp, still) = crate::fluid::relax_setup(
-            &self.params,
-            &self.derived,
-            self.pos.len() as u32,
-            &self.colliders,
-        );
-        self.ext.fill(Vec3::ZERO);
-        for s in 0..count {
-            match self.params.solver {
-                Solver::Wcsph => self.substep(&sp, &still),
-                Solver::Dfsph => self.dfsph_substep(&sp, &still),
-            }
-            if (s + 1) % coast == 0 || s + 1 == count {
-                self.vel.fill(Vec4::ZERO);
-                self.warm.fill([0.0; 2]);
-            }
-        }
-    }
-
-    /// The DFSPH sub-step in the GPU's order: hash → sort → ranges →
-    /// reorder → neighbours → density (ρ, α) → divergence solve → viscosity
-    /// → density solve → integrate.
-    pub fn dfsph_substep(&mut self, sp: &SimParams, colliders: &[GpuCollider]) {
-        let (keys, order, start) = cell_order(sp, &self.pos);
-        let pos = gather(&order, &self.pos);
-        let mut vel: Vec<Vec3> = gather(&order, &self.vel)
-            .iter()
-            .map(|v| v.truncate())
-            .collect();
-        let warm = gather(&order, &self.warm);
-        let ext = gather(&order, &self.ext);
-        let grid = Grid {
-            sp,
-            start: &start,
-            pos: &pos,
-        };
-        let data = dfsph::neighbours(&grid, MAX_NEIGHBOURS);
-        let pass = Pass {
-            sp,
-            pos: &pos,
-            lists: Lists {
-                n: pos.len(),
-                data: &data,
-            },
-            colliders,
-        };
-        let (mut state, alpha) = pass.density();
-        let (kappa_div, div) = pass.solve(0, &mut vel, &[], &state, &alpha, &warm);
-        let accel = pass.viscosity(&vel, &state, &ext);
-        let (kappa_dens, dens) = pass.solve(1, &mut vel, &accel, &state, &alpha, &warm);
-        for (i, &id) in order.iter().enumerate() {
-            let id = id as usize;
-            let rho = state[i][0];
-            let pressure = (kappa_div[i] + kappa_dens[i]) * rho * rho;
-            state[i][1] = pressure;
-            let (p, v) = dfsph::integrate(sp, colliders, pos[i].truncate(), vel[i]);
-            self.pos[id] = p.extend(rho);
-            self.vel[id] = v.extend(pressure);
-            self.warm[id] = [kappa_div[i], kappa_dens[i]];
-        }
-        self.stages = CpuStages {
-            keys,
-            order,
-            cell_start: start,
-            sorted_state: state,
-            sorted_accel: accel,
-            sorted_solver: (0..pos.len())
-                .map(|i| [alpha[i], 0.0, kappa_div[i], kappa_dens[i]])
-                .collect(),
-            neighbours: data,
-            sorted_vel: vel,
-            solves: [div, dens],
-        };
-    }
-
-    /// hash → sort → ranges → reorder → density → forces → integrate.
-    pub fn substep(&mut self, sp: &SimParams, colliders: &[GpuCollider]) {
-        let (keys, order, start) = cell_order(sp, &self.pos);
-        let sorted_pos = gather(&order, &self.pos);
-        let sorted_vel = gather(&order, &self.vel);
-        let grid = Grid {
-            sp,
-            start: &start,
-            pos: &sorted_pos,
-        };
-        let state = density(&grid, colliders);
-        let accel = forces(&grid, &sorted_vel, &state, colliders);
-        let updated: Vec<(Vec4, Vec4)> = (0..sorted_pos.len())
-            .into_par_iter()
-            .map(|i| {
-                let id = order[i] as usize;
-                let (p, v) = integrate(
-                    sp,
-                    colliders,
-                    sorted_pos[i].truncate(),
-                    sorted_vel[i].truncate(),
-                    accel[i] + self.ext[id] / sp.mass,
-                );
-                (p.extend(state[i][0]), v.extend(state[i][1]))
-            })
-            .collect();
-        for (i, (p, v)) in updated.into_iter().enumerate() {
-            let id = order[i] as usize;
-            self.pos[id] = p;
-            self.vel[id] = v;
-        }
-        self.stages = CpuStages {
-            keys,
-            order,
-            cell_start: start,
-            sorted_state: state,
-            sorted_accel: accel,
-            ..Default::default()
-        };
-    }
 }
 
 #[cfg_attr(not(feature = "internals"), allow(dead_code))]
 mod bodies;
+mod frame;
+mod substep;
 internal! { mod dfsph; }
 internal! { mod foam; }
 #[cfg_attr(not(feature = "internals"), allow(dead_code))]

@@ -38,6 +38,9 @@ pub struct DebugState {
 impl Fluid {
     /// Blocking read-back of every particle, in input order.
     pub fn read_particles(&self) -> Result<Vec<ParticleState>, FluidError> {
+        if let Some(cpu) = &self.cpu {
+            return Ok(cpu.particles());
+        }
         let pos: Vec<[f32; 4]> = self.read(&self.buffers.positions)?;
         let vel: Vec<[f32; 4]> = self.read(&self.buffers.velocities)?;
         Ok(pos
@@ -55,6 +58,9 @@ impl Fluid {
     /// Blocking read-back of the internal buffers (tests compare them with
     /// the CPU twin stage by stage).
     pub fn read_debug(&self) -> Result<DebugState, FluidError> {
+        if let Some(cpu) = &self.cpu {
+            return Ok(super::on_cpu::debug_state(cpu));
+        }
         let b = &self.buffers;
         let head: Vec<u8> = self.read(&b.solver)?;
         Ok(DebugState {
@@ -74,6 +80,9 @@ impl Fluid {
     /// Blocking read-back of the impulses the last frame gave the bodies
     /// (tests; the frame's own come through [`Fluid::body_forces`]).
     pub fn read_body_forces(&self) -> Result<BodyForces, FluidError> {
+        if let Some(cpu) = &self.cpu {
+            return Ok(cpu.body_forces().unwrap_or_default());
+        }
         let pairs: Vec<[f32; 4]> = self.read(&self.bodies.impulses)?;
         let n = crate::validate::num_bodies(&self.colliders);
         Ok(BodyForces::from_gpu(&pairs[..2 * n], 0.0, self.time))
@@ -82,6 +91,9 @@ impl Fluid {
     /// Blocking read-back of the diffuse particles' ring, slot by slot, and
     /// how many were ever born; `None` with foam off.
     pub fn read_foam(&self) -> Result<Option<(Vec<DiffuseParticle>, u32)>, FluidError> {
+        if let Some(cpu) = &self.cpu {
+            return Ok(cpu.foam());
+        }
         let Some(f) = &self.foam else {
             return Ok(None);
         };

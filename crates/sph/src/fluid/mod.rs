@@ -6,12 +6,14 @@ mod buffers;
 mod debug;
 mod encode;
 pub(crate) mod gather;
+mod on_cpu;
 mod relax;
 mod step;
 
 use glam::Vec3;
 
 use crate::bodies::{BodyCoupling, BodyForces, Inputs};
+use crate::cpu::CpuFluid;
 use crate::dfsph::Dfsph;
 use crate::foam::{self, Foam, FoamParams, FoamSettings};
 use crate::shaders::{self, compute_pipeline};
@@ -21,7 +23,7 @@ use crate::validate::{
     check_device, validate_colliders, validate_forces, validate_particles, validate_pointer,
 };
 use crate::{
-    Collider, DerivedParams, FluidError, FluidParams, Particle, Pointer, Solver, SolverStats,
+    Collider, DerivedParams, FluidError, FluidParams, Particle, Pointer, Sim, Solver, SolverStats,
 };
 use buffers::{Buffers, vec4s};
 pub use debug::DebugState;
@@ -52,7 +54,8 @@ struct Pipelines {
     integrate: wgpu::ComputePipeline,
 }
 
-/// An SPH fluid living on the GPU.
+/// An SPH fluid whose state lives in GPU buffers, stepped by the GPU's
+/// compute passes or by the CPU backend ([`Fluid::with_sim`], [`Sim`]).
 ///
 /// ```no_run
 /// # fn run(device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(), onde_sph::FluidError> {
@@ -90,18 +93,40 @@ pub struct Fluid {
     foam: Option<Foam>,
     /// Dynamic offset of the last sub-step's parameters.
     last_offset: u32,
+    /// The CPU backend, where the sub-steps run on the CPU ([`Sim::Cpu`]);
+    /// the GPU passes are then never recorded.
+    cpu: Option<Box<CpuFluid>>,
 }
 
 impl Fluid {
-    /// A fluid of `particles` with `params` on `device`: checks the
-    /// parameters, the particles and the device's limits, then builds the
-    /// buffers and pipelines.
+    /// A fluid of `particles` with `params` on `device`, stepped by the
+    /// GPU's compute passes ([`Sim::Gpu`]): checks the parameters, the
+    /// particles and the device's limits, then builds the buffers and
+    /// pipelines.
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         params: FluidParams,
         particles: &[Particle],
     ) -> Result<Self, FluidError> {
+        Self::with_sim(device, queue, params, particles, Sim::Gpu)
+    }
+
+    /// As [`Fluid::new`], stepped where `sim` says: [`Sim::Auto`] is the
+    /// CPU backend on a software rasterizer and the GPU elsewhere
+    /// ([`Fluid::sim`] tells which). The API is the same either way; on the
+    /// CPU the renderers' buffers are written once a frame.
+    pub fn with_sim(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        params: FluidParams,
+        particles: &[Particle],
+        sim: Sim,
+    ) -> Result<Self, FluidError> {
+        let cpu = match sim.resolve(&device.adapter_info()) {
+            Sim::Cpu => Some(Box::new(CpuFluid::new(params, particles)?)),
+            _ => None,
+        };
         let derived = params.derive()?;
         validate_particles(&params, particles)?;
         check_device(&device.limits(), &params, &derived, particles.len())?;
@@ -162,7 +187,17 @@ impl Fluid {
             bodies,
             foam: None,
             last_offset: 0,
+            cpu,
         })
+    }
+
+    /// Where the sub-steps run: [`Sim::Gpu`] or [`Sim::Cpu`].
+    pub fn sim(&self) -> Sim {
+        if self.cpu.is_some() {
+            Sim::Cpu
+        } else {
+            Sim::Gpu
+        }
     }
 
     /// Number of particles.
@@ -183,7 +218,7 @@ impl Fluid {
     }
     /// Simulated seconds since creation.
     pub fn time(&self) -> f64 {
-        self.time
+        self.cpu.as_ref().map_or(self.time, |c| c.time())
     }
     /// Positions, `vec4<f32>` per particle: xyz (m), w = density (kg/m³).
     /// STORAGE | VERTEX, so a renderer can draw from it directly.
@@ -199,23 +234,9 @@ impl Fluid {
     /// (stiffness, viscosity, gravity, walls, sub-steps...). Spacing,
     /// smoothing ratio, density and container need a new `Fluid`.
     pub fn set_params(&mut self, params: FluidParams) -> Result<(), FluidError> {
-        let derived = params.derive()?;
-        let p = &self.params;
-        let fixed = [
-            (
-                "particle_spacing",
-                p.particle_spacing == params.particle_spacing,
-            ),
-            (
-                "smoothing_ratio",
-                p.smoothing_ratio == params.smoothing_ratio,
-            ),
-            ("rest_density", p.rest_density == params.rest_density),
-            ("container", p.container == params.container),
-            ("solver", p.solver == params.solver),
-        ];
-        if let Some((name, _)) = fixed.iter().find(|(_, same)| !same) {
-            return Err(FluidError::NeedsRebuild { name });
+        let derived = live_change(&self.params, &params)?;
+        if let Some(cpu) = &mut self.cpu {
+            cpu.set_params(params)?;
         }
         self.params = params;
         self.derived = derived;
@@ -225,6 +246,9 @@ impl Fluid {
     /// Replaces the solid colliders; they are used from the next `step` on.
     pub fn set_colliders(&mut self, colliders: &[Collider]) -> Result<(), FluidError> {
         validate_colliders(colliders)?;
+        if let Some(cpu) = &mut self.cpu {
+            cpu.set_colliders(colliders)?;
+        }
         self.colliders = colliders.to_vec();
         Ok(())
     }
@@ -232,6 +256,9 @@ impl Fluid {
     /// Sets or clears the interaction pointer.
     pub fn set_pointer(&mut self, pointer: Option<Pointer>) -> Result<(), FluidError> {
         validate_pointer(&pointer)?;
+        if let Some(cpu) = &mut self.cpu {
+            cpu.set_pointer(pointer)?;
+        }
         self.pointer = pointer;
         Ok(())
     }
@@ -240,6 +267,9 @@ impl Fluid {
     /// replaced. An empty slice clears them.
     pub fn set_external_forces(&mut self, forces: &[Vec3]) -> Result<(), FluidError> {
         validate_forces(forces, self.n as usize)?;
+        if let Some(cpu) = &mut self.cpu {
+            return cpu.set_external_forces(forces);
+        }
         let data = if forces.is_empty() {
             vec![[0.0f32; 4]; self.n as usize]
         } else {
@@ -269,12 +299,18 @@ impl Fluid {
     /// What the solves of a recent frame did (DFSPH only), read back
     /// without stalling; `None` until the first read-back arrives.
     pub fn solver_stats(&self) -> Option<SolverStats> {
+        if let Some(cpu) = &self.cpu {
+            return cpu.solver_stats();
+        }
         self.dfsph.as_ref()?.stats.latest()
     }
 
     /// DFSPH: iterations recorded per solve in the last frame, [divergence,
     /// density]: the cap the solves ran under (at most `max_iterations`).
     pub fn recorded_iterations(&self) -> Option<[u32; 2]> {
+        if let Some(cpu) = &self.cpu {
+            return cpu.recorded_iterations();
+        }
         Some(self.dfsph.as_ref()?.recorded)
     }
 
@@ -283,9 +319,15 @@ impl Fluid {
     pub fn set_foam(&mut self, settings: Option<FoamSettings>) -> Result<(), FluidError> {
         let Some(settings) = settings else {
             self.foam = None;
+            if let Some(cpu) = &mut self.cpu {
+                cpu.set_foam(None)?;
+            }
             return Ok(());
         };
         settings.validate()?;
+        if let Some(cpu) = &mut self.cpu {
+            cpu.set_foam(Some(settings))?;
+        }
         if self.foam.as_ref().is_some_and(|f| f.settings == settings) {
             return Ok(());
         }
@@ -305,12 +347,16 @@ impl Fluid {
 
     /// One frame of the diffuse particles, `dt` seconds, against the fluid
     /// as its last sub-step left it ([`Fluid::step`] runs it; tests run it
-    /// alone). Returns the parameters used, if foam is on.
+    /// alone). Returns the parameters used, if foam is on and on the GPU
+    /// (the CPU backend runs its foam inside its step).
     pub fn encode_foam(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
         dt: f32,
     ) -> Option<FoamParams> {
+        if self.cpu.is_some() {
+            return None;
+        }
         let foam = self.foam.as_mut()?;
         let fp = foam.next_params(self.params.gravity, dt);
         foam.encode(
@@ -348,14 +394,49 @@ impl Fluid {
     /// always the previous frame's, waiting for its read-back if the GPU is
     /// still on it (so a caller that runs ahead gets the same physics).
     pub fn body_forces(&self) -> Option<BodyForces> {
+        if let Some(cpu) = &self.cpu {
+            return cpu.body_forces();
+        }
         self.bodies.take()
     }
 
-    /// GPU milliseconds per stage ([`Fluid::stages`] order) of one sub-step
-    /// of a recent frame; `None` where the adapter has no timestamp queries.
+    /// Milliseconds per stage ([`Fluid::stages`] order): on the GPU, of one
+    /// sub-step of a recent frame (`None` where the adapter has no
+    /// timestamp queries); on the CPU, the wall clock's mean over the last
+    /// frame's sub-steps.
     pub fn stage_timings(&self) -> Option<Vec<f32>> {
+        if let Some(cpu) = &self.cpu {
+            return cpu.stage_timings();
+        }
         let mut ms = self.timer.as_ref()?.latest()?;
         ms.truncate(self.stages().len());
         Some(ms)
     }
+}
+
+/// The derived parameters of `new` if it changes only what a running fluid
+/// may change from `old`; else [`FluidError::NeedsRebuild`] names the first
+/// field that needs a new fluid.
+pub(crate) fn live_change(
+    old: &FluidParams,
+    new: &FluidParams,
+) -> Result<DerivedParams, FluidError> {
+    let derived = new.derive()?;
+    let fixed = [
+        (
+            "particle_spacing",
+            old.particle_spacing == new.particle_spacing,
+        ),
+        (
+            "smoothing_ratio",
+            old.smoothing_ratio == new.smoothing_ratio,
+        ),
+        ("rest_density", old.rest_density == new.rest_density),
+        ("container", old.container == new.container),
+        ("solver", old.solver == new.solver),
+    ];
+    if let Some((name, _)) = fixed.iter().find(|(_, same)| !same) {
+        return Err(FluidError::NeedsRebuild { name });
+    }
+    Ok(derived)
 }

@@ -99,6 +99,11 @@ impl Fluid {
     /// [`crate::MAX_SUBSTEPS`]): call it once after building, outside a
     /// frame's encoder.
     pub fn relax(&mut self) {
+        if let Some(cpu) = &mut self.cpu {
+            cpu.relax();
+            self.upload_cpu();
+            return;
+        }
         let (count, coast) = relax_schedule(self.params.solver);
         if count == 0 || self.n == 0 {
             return;

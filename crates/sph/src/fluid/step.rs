@@ -67,6 +67,9 @@ impl Fluid {
     /// The sub-steps of a frame of `dt` seconds, from the newest read-back
     /// (see [`Fluid::substeps_for`]).
     pub fn plan(&self, dt: f32) -> StepPlan {
+        if let Some(cpu) = &self.cpu {
+            return cpu.plan(dt);
+        }
         let (count, dt) = substeps(dt, self.substep_bound(dt), self.params.max_substeps);
         StepPlan { count, dt }
     }
@@ -75,6 +78,9 @@ impl Fluid {
     /// than they can cover is simulated short (the fluid runs slower than
     /// real time rather than stall a slow machine).
     pub fn plan_within(&self, dt: f32, budget: u32) -> StepPlan {
+        if let Some(cpu) = &self.cpu {
+            return cpu.plan_within(dt, budget);
+        }
         let bound = self.substep_bound(dt);
         let dt = dt.min(budget.max(1) as f32 * bound);
         let (count, dt) = substeps(dt, bound, self.params.max_substeps);
@@ -83,6 +89,9 @@ impl Fluid {
 
     /// The longest sub-step a frame of `dt` may take now (s).
     pub fn substep_bound(&self, dt: f32) -> f32 {
+        if let Some(cpu) = &self.cpu {
+            return cpu.substep_bound(dt);
+        }
         // the newest read-back, as `step` will use it: what this promises
         // is what the next `step` does
         let v_max = self
@@ -95,7 +104,8 @@ impl Fluid {
 
     /// Records one frame of `dt` seconds into `encoder`: as many sub-steps
     /// as the stability bound asks ([`Fluid::plan`]), each the full pass
-    /// sequence of [`Fluid::stage_order`]. Blocks on nothing.
+    /// sequence of [`Fluid::stage_order`]. Blocks on nothing (the CPU backend runs
+    /// its sub-steps inside this call).
     ///
     /// Rules: submit the encoder before the next `step` (its parameter
     /// blocks live in one ring of [`crate::MAX_SUBSTEPS`] = 64 slots, so one
@@ -115,6 +125,13 @@ impl Fluid {
         encoder: &mut wgpu::CommandEncoder,
         plan: StepPlan,
     ) -> StepReport {
+        if let Some(cpu) = &mut self.cpu {
+            // the CPU's sub-steps run now; the frame's encoder carries only
+            // what the renderers read
+            let report = cpu.step_planned(plan);
+            self.upload_cpu();
+            return report;
+        }
         if let Some(d) = &mut self.dfsph {
             let stats = d.stats.latest();
             if let Some(stats) = stats {
