@@ -110,8 +110,9 @@ fn assert_substep_matches_twin(
     assert_eq!(g.order, c.order, "sorted order");
     // neighbour lists: exact, in sorted order
     let n = particles.len();
-    assert_eq!(&g.neighbours[..n], &c.neighbours[..n], "neighbour counts");
-    assert_eq!(g.neighbours, c.neighbours, "neighbour lists");
+    let c_lists = c.neighbours();
+    assert_eq!(&g.neighbours[..n], &c_lists[..n], "neighbour counts");
+    assert_eq!(g.neighbours, c_lists, "neighbour lists");
     // density and alpha
     for (i, (gs, cs)) in g.sorted_state.iter().zip(&c.sorted_state).enumerate() {
         assert!((gs[0] - cs[0]).abs() <= 1e-5 * cs[0], "density {i}");

@@ -1,8 +1,9 @@
 //! salva's dam break (tank 1.6 × 0.8 × 0.6 m, a column 0.4 m wide and
 //! 0.8 m tall over the full depth) for one simulated second, in frames of
 //! 1/60 s, by salva3d 0.11's DFSPH (fixed sub-steps, rayon on every
-//! core) and by Onde's DFSPH on the GPU path and on the CPU twin, one after
-//! the other in this process: wall seconds per simulated second, the
+//! core) and by Onde's DFSPH on the GPU path and on the CPU backend (which
+//! `auto`, Onde's default, picks on a software rasterizer), one after the
+//! other in this process: wall seconds per simulated second, the
 //! ratios, sub-steps per frame, Onde's iterations and compression, and the
 //! particles that left the tank. Set-up (and Onde's relaxation of the
 //! lattice) is not timed. salva's fluid has the viscosity its own examples
@@ -16,16 +17,16 @@
 //!
 //! `cargo run --release --manifest-path benches/peers/Cargo.toml`;
 //! `ONDE_PEERS_SECONDS` (default 1), `ONDE_PEERS_CELLS` (particles across
-//! the column, default "14,22": 8 232 and 31 944 particles).
+//! the column, default "14,22": 8 232 and 31 944 particles),
+//! `ONDE_PEERS_RUNS` (default "salva,salva-r,gpu,cpu").
 
 use std::time::Instant;
 
 use glam::Vec3;
 use nalgebra::Vector3;
-use onde_sph::cpu::CpuFluid;
 use onde_sph::export::Summary;
 use onde_sph::setup::salva_dam_break;
-use onde_sph::{Fluid, FluidParams, Particle, ParticleState, SolverStats};
+use onde_sph::{Fluid, FluidParams, Particle, ParticleState, Sim, SolverStats};
 use salva3d::LiquidWorld;
 use salva3d::object::interaction_groups::InteractionGroups;
 use salva3d::object::{Boundary, Fluid as SalvaFluid};
@@ -70,9 +71,11 @@ fn outside(params: &FluidParams, p: Vec3) -> bool {
     !(p.is_finite() && params.container.contains(p))
 }
 
-fn onde_gpu(params: FluidParams, particles: &[Particle], seconds: f64) -> Run {
+/// Onde's `Fluid` stepped where `sim` says, frame by frame as a game does
+/// (on the CPU backend, the renderers' buffers are written each frame).
+fn onde(params: FluidParams, particles: &[Particle], seconds: f64, sim: Sim) -> Run {
     let gpu = onde_sph::device::headless().expect("an adapter (mesa-vulkan-drivers without a GPU)");
-    let mut fluid = Fluid::new(&gpu.device, &gpu.queue, params, particles).unwrap();
+    let mut fluid = Fluid::with_sim(&gpu.device, &gpu.queue, params, particles, sim).unwrap();
     fluid.relax();
     fluid.read_particles().unwrap();
     let mut run = Run::default();
@@ -91,22 +94,6 @@ fn onde_gpu(params: FluidParams, particles: &[Particle], seconds: f64) -> Run {
         run.frame(&last, fluid.solver_stats());
     }
     run.simulated = fluid.time();
-    run.escaped = last.iter().filter(|p| outside(&params, p.position)).count();
-    run
-}
-
-fn onde_cpu(params: FluidParams, particles: &[Particle], seconds: f64) -> Run {
-    let mut fluid = CpuFluid::new(params, particles).unwrap();
-    fluid.relax();
-    let mut run = Run::default();
-    while fluid.time() < seconds {
-        let start = Instant::now();
-        run.substeps += fluid.step(FRAME) as u64;
-        run.wall += start.elapsed().as_secs_f64();
-        run.frame(&fluid.particles(), fluid.solver_stats());
-    }
-    run.simulated = fluid.time();
-    let last = fluid.particles();
     run.escaped = last.iter().filter(|p| outside(&params, p.position)).count();
     run
 }
@@ -226,6 +213,12 @@ fn row(n: usize, name: &str, run: &Run, salva_wall: f64) {
     );
 }
 
+/// Whether `ONDE_PEERS_RUNS` (a comma list of salva, salva-r, gpu, cpu;
+/// default all) asks for run `name`.
+fn wanted(name: &str) -> bool {
+    std::env::var("ONDE_PEERS_RUNS").map_or(true, |v| v.split(',').any(|r| r.trim() == name))
+}
+
 fn main() {
     let seconds: f64 = std::env::var("ONDE_PEERS_SECONDS")
         .ok()
@@ -237,7 +230,13 @@ fn main() {
         .filter_map(|c| c.trim().parse().ok())
         .collect();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    println!("salva's dam break, {seconds} s simulated in frames of 1/60 s, {threads} threads");
+    let adapter = onde_sph::device::headless().expect("an adapter");
+    let auto = Sim::Auto.resolve(&adapter.device.adapter_info());
+    println!(
+        "salva's dam break, {seconds} s simulated in frames of 1/60 s, {threads} threads, on {} (auto: {auto})",
+        adapter.describe()
+    );
+    drop(adapter);
     println!(
         "| particles | run | wall s / simulated s | wall / salva's | sub-steps / frame | iterations / sub-step (div / density) | compression, worst frame (mean / max) | escaped |"
     );
@@ -247,35 +246,29 @@ fn main() {
         let n = particles.len();
         // the boundary a spacing apart (fast, but it leaks) and a radius
         // apart (holds the water, costs about twice as much)
-        let peer = salva(params, &particles, seconds, 2.0);
-        row(
-            n,
-            "salva3d 0.11 DFSPH (CPU), boundary 2r apart",
-            &peer,
-            peer.wall,
-        );
-        let dense = salva(params, &particles, seconds, 1.0);
-        row(
-            n,
-            "salva3d 0.11 DFSPH (CPU), boundary r apart",
-            &dense,
-            peer.wall,
-        );
-        // ONDE_PEERS_ONLY=salva runs the peer alone
-        if std::env::var("ONDE_PEERS_ONLY").is_ok_and(|v| v == "salva") {
-            continue;
+        let peer = if wanted("salva") {
+            let peer = salva(params, &particles, seconds, 2.0);
+            let name = "salva3d 0.11 DFSPH (CPU), boundary 2r apart";
+            row(n, name, &peer, peer.wall);
+            peer
+        } else {
+            Run {
+                wall: f64::NAN,
+                ..Run::default()
+            }
+        };
+        if wanted("salva-r") {
+            let dense = salva(params, &particles, seconds, 1.0);
+            let name = "salva3d 0.11 DFSPH (CPU), boundary r apart";
+            row(n, name, &dense, peer.wall);
         }
-        row(
-            n,
-            "Onde GPU path",
-            &onde_gpu(params, &particles, seconds),
-            peer.wall,
-        );
-        row(
-            n,
-            "Onde CPU twin",
-            &onde_cpu(params, &particles, seconds),
-            peer.wall,
-        );
+        for sim in [Sim::Gpu, Sim::Cpu].into_iter().filter(|s| wanted(s.name())) {
+            let name = if sim == auto {
+                format!("Onde {sim} (the default here: auto)")
+            } else {
+                format!("Onde {sim}")
+            };
+            row(n, &name, &onde(params, &particles, seconds, sim), peer.wall);
+        }
     }
 }

@@ -11,7 +11,9 @@
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
-use crate::cpu::{Grid, constrain, pointer_accel, v3, wall_density_gradient, wall_terms};
+use crate::cpu::{
+    Grid, WallTerms, constrain, pointer_accel, v3, wall_density_gradient, wall_terms,
+};
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::kernel;
 
@@ -20,51 +22,93 @@ pub const FULL_FRACTION: f32 = 0.8;
 /// `MAX_ERROR_FACTOR` in `shaders/dfsph/common.wgsl`.
 pub const MAX_ERROR_FACTOR: f32 = 20.0;
 
-/// Neighbour lists in the GPU's layout: counts in [0, N), the k-th
-/// neighbour of slot i at N (1 + k) + i.
-pub struct Lists<'a> {
-    pub n: usize,
-    pub data: &'a [u32],
+/// Neighbour lists in cell order, a row of `max` slots per particle, with
+/// each pair's kernel gradient ∇W(x_i − x_j): computed once a sub-step,
+/// read by the density pass and by every iteration of both solves (the
+/// GPU recomputes it from the positions each time; the values are the
+/// same).
+#[derive(Clone, Debug, Default)]
+pub struct Lists {
+    pub max: usize,
+    pub count: Vec<u32>,
+    /// Row i holds slot i's neighbours in its first `count[i]` entries.
+    pub index: Vec<u32>,
+    /// ∇W of each entry of `index`.
+    pub grad: Vec<Vec3>,
 }
 
-impl Lists<'_> {
+impl Lists {
+    pub fn len(&self) -> usize {
+        self.count.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.count.is_empty()
+    }
     pub fn count(&self, i: usize) -> usize {
-        self.data[i] as usize
+        self.count[i] as usize
     }
     pub fn get(&self, i: usize, k: usize) -> usize {
-        self.data[self.n * (1 + k) + i] as usize
+        self.index[i * self.max + k] as usize
     }
-    fn each(&self, i: usize, mut f: impl FnMut(usize)) {
-        (0..self.count(i)).for_each(|k| f(self.get(i, k)));
+    /// `f(j, ∇W_ij)` for each neighbour j of slot i, in list order.
+    fn each(&self, i: usize, mut f: impl FnMut(usize, Vec3)) {
+        let row = i * self.max..i * self.max + self.count(i);
+        for (j, g) in self.index[row.clone()].iter().zip(&self.grad[row]) {
+            f(*j as usize, *g);
+        }
+    }
+
+    /// The GPU's layout (`shaders/dfsph/common.wgsl`): counts in [0, N),
+    /// the k-th neighbour of slot i at N (1 + k) + i.
+    pub fn gpu_layout(&self) -> Vec<u32> {
+        let n = self.len();
+        let mut data = vec![0u32; n * (1 + self.max)];
+        for i in 0..n {
+            data[i] = self.count[i];
+            for k in 0..self.count(i) {
+                data[n * (1 + k) + i] = self.get(i, k) as u32;
+            }
+        }
+        data
     }
 }
 
-/// `sph::neighbours`.
-pub fn neighbours(grid: &Grid, max: u32) -> Vec<u32> {
+/// `sph::neighbours`, into `lists` (its rows reused from the last
+/// sub-step where the count allows), with each pair's ∇W.
+pub fn neighbours_into(grid: &Grid, max: u32, lists: &mut Lists) {
     let n = grid.pos.len();
+    let max = max as usize;
     let h = grid.sp.h;
-    let lists: Vec<Vec<u32>> = (0..n)
-        .into_par_iter()
-        .map(|i| {
+    lists.max = max;
+    lists.count.resize(n, 0);
+    lists.index.resize(n * max, 0);
+    lists.grad.resize(n * max, Vec3::ZERO);
+    lists
+        .count
+        .par_iter_mut()
+        .zip(lists.index.par_chunks_mut(max))
+        .zip(lists.grad.par_chunks_mut(max))
+        .enumerate()
+        .for_each(|(i, ((count, index), grad))| {
             let p = grid.pos[i].truncate();
-            let mut list = Vec::new();
+            let mut k = 0;
             grid.for_neighbours(p, |j| {
-                let r2 = (p - grid.pos[j].truncate()).length_squared();
-                if j != i && r2 < 4.0 * h * h && list.len() < max as usize {
-                    list.push(j as u32);
+                let d = p - grid.pos[j].truncate();
+                if j != i && d.length_squared() < 4.0 * h * h && k < max {
+                    index[k] = j as u32;
+                    grad[k] = grad_w(grid.sp, d);
+                    k += 1;
                 }
             });
-            list
-        })
-        .collect();
-    let mut data = vec![0u32; n * (1 + max as usize)];
-    for (i, list) in lists.iter().enumerate() {
-        data[i] = list.len() as u32;
-        for (k, &j) in list.iter().enumerate() {
-            data[n * (1 + k) + i] = j;
-        }
-    }
-    data
+            *count = k as u32;
+        });
+}
+
+/// `sph::neighbours`: the lists, newly allocated.
+pub fn neighbours(grid: &Grid, max: u32) -> Lists {
+    let mut lists = Lists::default();
+    neighbours_into(grid, max, &mut lists);
+    lists
 }
 
 /// `grad_w` in `shaders/dfsph/common.wgsl`.
@@ -91,16 +135,58 @@ pub fn wall_rate(sp: &SimParams, colliders: &[GpuCollider], p: Vec3, v: Vec3) ->
     sp.rest_density * (v.dot(t.gradient) - t.moving)
 }
 
+/// What the walls give a slot, fixed for a sub-step (they depend on its
+/// position only): computed once, read by every pass and iteration.
+#[derive(Clone, Copy, Debug)]
+pub struct WallCache {
+    /// `wall_terms` at the slot.
+    pub terms: WallTerms,
+    /// `wall_density_gradient` at the slot (the pressure's wall term).
+    pub push: Vec3,
+}
+
 /// What every DFSPH pass reads: the sub-step's parameters, the sorted
-/// positions, their neighbour lists and the colliders.
+/// positions, their neighbour lists, the colliders and what the walls
+/// give each slot.
 pub struct Pass<'a> {
     pub sp: &'a SimParams,
     pub pos: &'a [Vec4],
-    pub lists: Lists<'a>,
+    pub lists: &'a Lists,
     pub colliders: &'a [GpuCollider],
+    walls: Vec<WallCache>,
 }
 
-impl Pass<'_> {
+impl<'a> Pass<'a> {
+    pub fn new(
+        sp: &'a SimParams,
+        pos: &'a [Vec4],
+        lists: &'a Lists,
+        colliders: &'a [GpuCollider],
+    ) -> Self {
+        let walls = pos
+            .par_iter()
+            .map(|p| {
+                let p = p.truncate();
+                let terms = wall_terms(sp, colliders, p);
+                // the union's gradient is the terms' own; the seed's sum
+                // (WCSPH walls) is another function
+                let push = if sp.wall_union != 0 {
+                    terms.gradient
+                } else {
+                    wall_density_gradient(sp, colliders, p)
+                };
+                WallCache { terms, push }
+            })
+            .collect();
+        Self {
+            sp,
+            pos,
+            lists,
+            colliders,
+            walls,
+        }
+    }
+
     fn len(&self) -> usize {
         self.pos.len()
     }
@@ -120,15 +206,15 @@ impl Pass<'_> {
                 let mut sum = kernel::w(0.0, h);
                 let mut grad_sum = Vec3::ZERO;
                 let mut grad_sq = 0.0;
-                self.lists.each(i, |j| {
+                self.lists.each(i, |j, grad| {
                     let d = p - self.at(j);
                     sum += kernel::w(d.length(), h);
-                    let g = m * grad_w(sp, d);
+                    let g = m * grad;
                     grad_sum += g;
                     grad_sq += g.dot(g);
                 });
                 // the walls' share, gradient and squeeze in one pass
-                let walls = wall_terms(sp, self.colliders, p);
+                let walls = self.walls[i].terms;
                 let rho = m * sum + sp.rest_density * walls.fraction;
                 grad_sum += sp.rest_density * walls.gradient;
                 let denom = grad_sum.dot(grad_sum) + grad_sq;
@@ -150,13 +236,12 @@ impl Pass<'_> {
     /// −dt (Σ_j m (κ_i + κ_j) ∇K_ij + κ_i ρ0 ∇φ_i).
     fn pressure_dv(&self, i: usize, kappa: impl Fn(usize) -> f32) -> Vec3 {
         let sp = self.sp;
-        let p = self.at(i);
         let k_i = kappa(i);
         let mut dv = Vec3::ZERO;
-        self.lists.each(i, |j| {
-            dv -= sp.mass * (k_i + kappa(j)) * grad_w(sp, p - self.at(j));
+        self.lists.each(i, |j, grad| {
+            dv -= sp.mass * (k_i + kappa(j)) * grad;
         });
-        dv -= k_i * sp.rest_density * wall_density_gradient(sp, self.colliders, p);
+        dv -= k_i * sp.rest_density * self.walls[i].push;
         sp.dt * dv
     }
 
@@ -209,10 +294,12 @@ impl Pass<'_> {
 
     /// The compression rate D ρ_i / Dt of the velocities `vel`.
     fn rate(&self, vel: &[Vec3], i: usize) -> f32 {
-        let (sp, p, v) = (self.sp, self.at(i), vel[i]);
-        let mut rate = wall_rate(sp, self.colliders, p, v);
-        self.lists.each(i, |j| {
-            rate += sp.mass * (v - vel[j]).dot(grad_w(sp, p - self.at(j)));
+        let (sp, v) = (self.sp, vel[i]);
+        let t = &self.walls[i].terms;
+        // wall_rate, from the cached terms
+        let mut rate = sp.rest_density * (v.dot(t.gradient) - t.moving);
+        self.lists.each(i, |j, grad| {
+            rate += sp.mass * (v - vel[j]).dot(grad);
         });
         rate
     }
@@ -301,7 +388,7 @@ impl Pass<'_> {
                 let p = self.at(i);
                 let v = vel[i];
                 let mut f = Vec3::ZERO;
-                self.lists.each(i, |j| {
+                self.lists.each(i, |j, _| {
                     let r = (p - self.at(j)).length();
                     if r > 0.0 {
                         f += (vel[j] - v) / state[j][0] * kernel::lap(r, sp.h);

@@ -56,6 +56,28 @@ pub fn sort_pairs(keys: &[u32]) -> (Vec<u32>, Vec<u32>) {
     pairs.into_iter().unzip()
 }
 
+/// The sort and the ranges at once, by counting: the same stable order
+/// as [`sort_pairs`] and the same starts as [`ranges`], in O(N + cells).
+pub fn counting_sort(keys: &[u32], num_cells: u32) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; num_cells as usize + 1];
+    for &k in keys {
+        start[k as usize + 1] += 1;
+    }
+    for c in 0..num_cells as usize {
+        start[c + 1] += start[c];
+    }
+    let mut next = start.clone();
+    let mut sorted = vec![0u32; keys.len()];
+    let mut order = vec![0u32; keys.len()];
+    for (i, &k) in keys.iter().enumerate() {
+        let slot = next[k as usize] as usize;
+        next[k as usize] += 1;
+        sorted[slot] = k;
+        order[slot] = i as u32;
+    }
+    (sorted, order, start)
+}
+
 /// `sph::ranges`: for every cell c in 0..=num_cells, the first sorted slot
 /// whose key is >= c.
 pub fn ranges(sorted_keys: &[u32], num_cells: u32) -> Vec<u32> {

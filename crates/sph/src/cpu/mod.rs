@@ -6,7 +6,7 @@
 
 use glam::{Vec3, Vec4};
 
-use self::dfsph::SolveReport;
+use self::dfsph::{Lists, SolveReport};
 use self::frame::CpuFoam;
 use crate::gpu_types::SimParams;
 use crate::validate::{validate_colliders, validate_forces, validate_particles, validate_pointer};
@@ -33,9 +33,8 @@ pub struct CpuStages {
     pub sorted_ext: Vec<Vec3>,
     /// Acceleration per sorted slot (m/s²; DFSPH: the non-pressure part).
     pub sorted_accel: Vec<Vec3>,
-    /// DFSPH: the lists, (α, source, κ divergence, κ density) per slot, the
-    /// velocities after the density solve, and what each solve did.
-    pub neighbours: Vec<u32>,
+    /// DFSPH: the neighbour lists and their kernel gradients.
+    pub lists: Lists,
     /// DFSPH: (α, source, κ divergence, κ density) per sorted slot.
     pub sorted_solver: Vec<[f32; 4]>,
     /// Velocities per sorted slot (m/s): DFSPH's after the density solve,
@@ -46,6 +45,17 @@ pub struct CpuStages {
     /// Wall-clock milliseconds of each stage ([`crate::Stage::DFSPH`] or
     /// [`crate::Stage::WCSPH`] order).
     pub ms: Vec<f32>,
+}
+
+impl CpuStages {
+    /// DFSPH: the neighbour lists in the GPU's layout (counts, then the
+    /// k-th neighbour of slot i at N (1 + k) + i); empty for WCSPH.
+    pub fn neighbours(&self) -> Vec<u32> {
+        if self.lists.is_empty() {
+            return Vec::new();
+        }
+        self.lists.gpu_layout()
+    }
 }
 
 /// The CPU twin of [`crate::Fluid`]: the same parameters, checks and

@@ -6,8 +6,8 @@ use std::time::Instant;
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::dfsph::{self, Lists, Pass};
-use super::grid::{Grid, gather, hash, ranges, sort_pairs};
+use super::dfsph::{self, Pass};
+use super::grid::{Grid, counting_sort, gather, hash};
 use super::passes::{density, forces, integrate};
 use super::{CpuFluid, CpuStages};
 use crate::Stage;
@@ -46,10 +46,9 @@ impl CpuFluid {
         let mut clock = Clock::new(order_of.len());
         let keys = hash(sp, &self.pos);
         clock.lap(order_of, Stage::Hash);
-        let (keys, order) = sort_pairs(&keys);
+        // the ranges come with the counting sort: its time is the sort's
+        let (keys, order, start) = counting_sort(&keys, sp.grid_dims.iter().product());
         clock.lap(order_of, Stage::Sort);
-        let start = ranges(&keys, sp.grid_dims.iter().product());
-        clock.lap(order_of, Stage::Ranges);
         let pos = gather(&order, &self.pos);
         let mut vel: Vec<Vec3> = order
             .iter()
@@ -63,17 +62,11 @@ impl CpuFluid {
             start: &start,
             pos: &pos,
         };
-        let data = dfsph::neighbours(&grid, MAX_NEIGHBOURS);
+        // last sub-step's rows, refilled
+        let mut lists = std::mem::take(&mut self.stages.lists);
+        dfsph::neighbours_into(&grid, MAX_NEIGHBOURS, &mut lists);
         clock.lap(order_of, Stage::Neighbours);
-        let pass = Pass {
-            sp,
-            pos: &pos,
-            lists: Lists {
-                n: pos.len(),
-                data: &data,
-            },
-            colliders,
-        };
+        let pass = Pass::new(sp, &pos, &lists, colliders);
         let (mut state, alpha) = pass.density();
         clock.lap(order_of, Stage::Density);
         let (kappa_div, div) = pass.solve(0, &mut vel, &[], &state, &alpha, &warm);
@@ -82,12 +75,16 @@ impl CpuFluid {
         clock.lap(order_of, Stage::Viscosity);
         let (kappa_dens, dens) = pass.solve(1, &mut vel, &accel, &state, &alpha, &warm);
         clock.lap(order_of, Stage::Pressure);
-        for (i, &id) in order.iter().enumerate() {
+        // the constraints in parallel, then each slot back to its particle
+        let moved: Vec<(Vec3, Vec3)> = (0..pos.len())
+            .into_par_iter()
+            .map(|i| dfsph::integrate(sp, colliders, pos[i].truncate(), vel[i]))
+            .collect();
+        for (i, (&id, (p, v))) in order.iter().zip(moved).enumerate() {
             let id = id as usize;
             let rho = state[i][0];
             let pressure = (kappa_div[i] + kappa_dens[i]) * rho * rho;
             state[i][1] = pressure;
-            let (p, v) = dfsph::integrate(sp, colliders, pos[i].truncate(), vel[i]);
             self.pos[id] = p.extend(rho);
             self.vel[id] = v.extend(pressure);
             self.warm[id] = [kappa_div[i], kappa_dens[i]];
@@ -104,7 +101,7 @@ impl CpuFluid {
             sorted_solver: (0..kappa_div.len())
                 .map(|i| [alpha[i], 0.0, kappa_div[i], kappa_dens[i]])
                 .collect(),
-            neighbours: data,
+            lists,
             sorted_vel: vel,
             solves: [div, dens],
             ms: clock.ms,
@@ -117,10 +114,8 @@ impl CpuFluid {
         let mut clock = Clock::new(order_of.len());
         let keys = hash(sp, &self.pos);
         clock.lap(order_of, Stage::Hash);
-        let (keys, order) = sort_pairs(&keys);
+        let (keys, order, start) = counting_sort(&keys, sp.grid_dims.iter().product());
         clock.lap(order_of, Stage::Sort);
-        let start = ranges(&keys, sp.grid_dims.iter().product());
-        clock.lap(order_of, Stage::Ranges);
         let sorted_pos = gather(&order, &self.pos);
         let sorted_vel = gather(&order, &self.vel);
         let sorted_ext = gather(&order, &self.ext);

@@ -45,7 +45,7 @@ pub(super) fn debug_state(cpu: &CpuFluid) -> DebugState {
         cell_start: s.cell_start.clone(),
         sorted_state: s.sorted_state.clone(),
         sorted_accel: s.sorted_accel.iter().map(|&a| v4(a)).collect(),
-        neighbours: s.neighbours.clone(),
+        neighbours: s.neighbours(),
         sorted_solver: s.sorted_solver.clone(),
         sorted_pos: s.sorted_pos.iter().map(|p| p.to_array()).collect(),
         sorted_vel: s.sorted_vel.iter().map(|&v| v4(v)).collect(),
