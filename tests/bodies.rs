@@ -4,11 +4,11 @@
 
 mod common;
 
-use common::bodies::{assert_nobody_inside, frame, level, start};
+use common::bodies::{assert_nobody_inside, frame, level, start, start_on};
 use common::{assert_sane, gpu, serial};
 use glam::Vec3;
 use onde_engine::{Level, Scene};
-use onde_sph::Solver;
+use onde_sph::{Sim, Solver};
 use onde_sph::cpu::{BodyInputs, body_impulses};
 use onde_sph::gpu_types::{GpuCollider, SimParams};
 
@@ -40,7 +40,7 @@ fn body_impulses_match_the_cpu_twin() {
     let _serial = serial();
     for solver in ["Dfsph", "Wcsph"] {
         let level = coupled_tank(solver);
-        let (mut fluid, mut world) = start(&level);
+        let (mut fluid, mut world) = start_on(&level, Sim::Gpu);
         // the bodies move and spin, so their velocity enters the walls' terms
         for id in world.scene.dynamic_bodies() {
             let e = world.scene.get_mut(id).unwrap();
@@ -162,7 +162,7 @@ fn a_thrown_ball_never_tunnels_and_traps_no_water() {
 fn body_forces_are_one_frame_late_however_far_the_caller_runs_ahead() {
     let _serial = serial();
     let level = coupled_tank("Dfsph");
-    let (mut fluid, mut world) = start(&level);
+    let (mut fluid, mut world) = start_on(&level, Sim::Gpu);
     let g = gpu();
     let mut end_of_last = None;
     for frame in 0..8 {

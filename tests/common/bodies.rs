@@ -30,10 +30,12 @@ pub fn frame(fluid: &mut Fluid, world: &mut BodyWorld, dt: f32) {
     g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
 }
 
-/// The level's fluid on the GPU's passes (the suites compare them with the
-/// twin) and its bodies.
+/// The level's fluid and its bodies, stepped where a user's would be
+/// (`Sim::Auto`: the CPU backend on a software adapter). The GPU's coupling
+/// passes are held to their twin by `body_impulses_match_the_cpu_twin`,
+/// which starts on the GPU.
 pub fn start(level: &Level) -> (Fluid, BodyWorld) {
-    start_on(level, Sim::Gpu)
+    start_on(level, Sim::Auto)
 }
 
 /// As [`start`], the fluid stepped where `sim` says.

@@ -18,7 +18,8 @@
 //! `cargo run --release --manifest-path benches/peers/Cargo.toml`;
 //! `ONDE_PEERS_SECONDS` (default 1), `ONDE_PEERS_CELLS` (particles across
 //! the column, default "14,22": 8 232 and 31 944 particles),
-//! `ONDE_PEERS_RUNS` (default "salva,salva-r,gpu,cpu").
+//! `ONDE_PEERS_RUNS` (default "salva,salva-r,gpu,cpu"), `ONDE_PEERS_CFL`
+//! (Onde's λ; default its own, 0.4).
 
 use std::time::Instant;
 
@@ -45,6 +46,10 @@ struct Run {
     /// Onde's mean and max compression, worst frame (salva's is not read).
     compression: Option<(f64, f64)>,
     escaped: usize,
+    /// Onde: milliseconds per stage summed over the run's sub-steps, and
+    /// the stages' names.
+    stages: Vec<f64>,
+    stage_names: &'static [&'static str],
 }
 
 impl Run {
@@ -83,7 +88,8 @@ fn onde(params: FluidParams, particles: &[Particle], seconds: f64, sim: Sim) -> 
     while fluid.time() < seconds {
         let start = Instant::now();
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        run.substeps += fluid.step(&mut encoder, FRAME).substeps as u64;
+        let substeps = fluid.step(&mut encoder, FRAME).substeps;
+        run.substeps += substeps as u64;
         gpu.queue.submit([encoder.finish()]);
         fluid.fetch_timings();
         // the frame's work, finished
@@ -92,8 +98,16 @@ fn onde(params: FluidParams, particles: &[Particle], seconds: f64, sim: Sim) -> 
         // the statistics' read-back, not timed (a game does not stall on one)
         last = fluid.read_particles().unwrap();
         run.frame(&last, fluid.solver_stats());
+        // GPU: one timed sub-step a frame; CPU: the frame's mean sub-step
+        if let Some(ms) = fluid.stage_timings() {
+            run.stages.resize(ms.len(), 0.0);
+            for (sum, t) in run.stages.iter_mut().zip(ms) {
+                *sum += t as f64 * substeps as f64;
+            }
+        }
     }
     run.simulated = fluid.time();
+    run.stage_names = fluid.stages();
     run.escaped = last.iter().filter(|p| outside(&params, p.position)).count();
     run
 }
@@ -241,8 +255,17 @@ fn main() {
         "| particles | run | wall s / simulated s | wall / salva's | sub-steps / frame | iterations / sub-step (div / density) | compression, worst frame (mean / max) | escaped |"
     );
     println!("|---|---|---|---|---|---|---|---|");
+    let mut stages_after = Vec::new();
     for c in cells {
-        let (params, particles) = salva_dam_break(c);
+        let (mut params, particles) = salva_dam_break(c);
+        // ONDE_PEERS_CFL sets Onde's Courant number λ (to choose it by
+        // measurement)
+        if let Some(cfl) = std::env::var("ONDE_PEERS_CFL")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            params.cfl = cfl;
+        }
         let n = particles.len();
         // the boundary a spacing apart (fast, but it leaks) and a radius
         // apart (holds the water, costs about twice as much)
@@ -268,7 +291,23 @@ fn main() {
             } else {
                 format!("Onde {sim}")
             };
-            row(n, &name, &onde(params, &particles, seconds, sim), peer.wall);
+            let run = onde(params, &particles, seconds, sim);
+            row(n, &name, &run, peer.wall);
+            stages_after.push((n, name, run));
+        }
+    }
+    // where Onde's time goes: wall ms per sub-step and stage (CPU), or one
+    // timed sub-step a frame (GPU timestamps)
+    for (n, name, run) in stages_after {
+        let per = run.substeps.max(1) as f64;
+        let parts: Vec<String> = run
+            .stage_names
+            .iter()
+            .zip(&run.stages)
+            .map(|(s, ms)| format!("{s} {:.2}", ms / per))
+            .collect();
+        if !parts.is_empty() {
+            println!("{n} {name}, ms per sub-step: {}", parts.join(", "));
         }
     }
 }

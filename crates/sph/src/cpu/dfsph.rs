@@ -35,6 +35,8 @@ pub struct Lists {
     pub index: Vec<u32>,
     /// ∇W of each entry of `index`.
     pub grad: Vec<Vec3>,
+    /// |x_i − x_j| of each entry of `index`.
+    pub dist: Vec<f32>,
 }
 
 impl Lists {
@@ -55,6 +57,15 @@ impl Lists {
         let row = i * self.max..i * self.max + self.count(i);
         for (j, g) in self.index[row.clone()].iter().zip(&self.grad[row]) {
             f(*j as usize, *g);
+        }
+    }
+
+    /// `f(j, ∇W_ij, r_ij)` for each neighbour j of slot i, in list order.
+    fn each_with_distance(&self, i: usize, mut f: impl FnMut(usize, Vec3, f32)) {
+        let row = i * self.max..i * self.max + self.count(i);
+        let entries = self.index[row.clone()].iter().zip(&self.grad[row.clone()]);
+        for ((j, g), r) in entries.zip(&self.dist[row]) {
+            f(*j as usize, *g, *r);
         }
     }
 
@@ -83,20 +94,30 @@ pub fn neighbours_into(grid: &Grid, max: u32, lists: &mut Lists) {
     lists.count.resize(n, 0);
     lists.index.resize(n * max, 0);
     lists.grad.resize(n * max, Vec3::ZERO);
+    lists.dist.resize(n * max, 0.0);
     lists
         .count
         .par_iter_mut()
         .zip(lists.index.par_chunks_mut(max))
         .zip(lists.grad.par_chunks_mut(max))
+        .zip(lists.dist.par_chunks_mut(max))
         .enumerate()
-        .for_each(|(i, ((count, index), grad))| {
+        .for_each(|(i, (((count, index), grad), dist))| {
             let p = grid.pos[i].truncate();
             let mut k = 0;
             grid.for_neighbours(p, |j| {
                 let d = p - grid.pos[j].truncate();
-                if j != i && d.length_squared() < 4.0 * h * h && k < max {
+                let r2 = d.length_squared();
+                if j != i && r2 < 4.0 * h * h && k < max {
+                    // grad_w's arithmetic, its length taken once
+                    let r = r2.sqrt();
                     index[k] = j as u32;
-                    grad[k] = grad_w(grid.sp, d);
+                    dist[k] = r;
+                    grad[k] = if r <= 1e-9 * h {
+                        Vec3::ZERO
+                    } else {
+                        kernel::dw(r, h) / r * d
+                    };
                     k += 1;
                 }
             });
@@ -202,13 +223,11 @@ impl<'a> Pass<'a> {
         (0..self.len())
             .into_par_iter()
             .map(|i| {
-                let p = self.at(i);
                 let mut sum = kernel::w(0.0, h);
                 let mut grad_sum = Vec3::ZERO;
                 let mut grad_sq = 0.0;
-                self.lists.each(i, |j, grad| {
-                    let d = p - self.at(j);
-                    sum += kernel::w(d.length(), h);
+                self.lists.each_with_distance(i, |_, grad, r| {
+                    sum += kernel::w(r, h);
                     let g = m * grad;
                     grad_sum += g;
                     grad_sq += g.dot(g);
@@ -388,8 +407,7 @@ impl<'a> Pass<'a> {
                 let p = self.at(i);
                 let v = vel[i];
                 let mut f = Vec3::ZERO;
-                self.lists.each(i, |j, _| {
-                    let r = (p - self.at(j)).length();
+                self.lists.each_with_distance(i, |j, _, r| {
                     if r > 0.0 {
                         f += (vel[j] - v) / state[j][0] * kernel::lap(r, sp.h);
                     }
