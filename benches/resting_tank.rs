@@ -3,7 +3,8 @@
 //! container) for 4 simulated seconds from its relaxed lattice. Prints,
 //! over the last second: density iterations per sub-step (the cost of calm
 //! water), divergence iterations, sub-steps per frame, wall seconds per
-//! simulated second, and the bulk's pressure gradient against ρ0 g (a
+//! simulated second, the fastest particle, and the bulk's pressure
+//! gradient against ρ0 g (a
 //! kernel support from every wall and the surface, pressures averaged over
 //! the last 40 frames).
 //!
@@ -43,14 +44,15 @@ fn main() {
         gpu.describe()
     );
     println!(
-        "| backend | density iterations / sub-step (last s) | divergence | sub-steps / frame | wall s / simulated s | bulk dp/dy vs ρ0 g |"
+        "| backend | density iterations / sub-step (last s) | divergence | sub-steps / frame | wall s / simulated s | bulk dp/dy vs ρ0 g | fastest (m/s) |"
     );
-    println!("|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|");
     for sim in sims {
         let mut fluid = Fluid::with_sim(&gpu.device, &gpu.queue, params, &particles, sim).unwrap();
         fluid.relax();
         let d = *fluid.derived();
         let (mut wall, mut substeps, mut iterations) = (0.0, 0u64, [0u64; 2]);
+        let mut v_max = 0.0f32;
         let mut mean_p = vec![0.0f32; particles.len()];
         let averaged = 40;
         let mut frames = 0u32;
@@ -68,6 +70,7 @@ fn main() {
                 wall += start.elapsed().as_secs_f64();
                 substeps += report.substeps as u64;
                 if let Some(st) = fluid.solver_stats() {
+                    v_max = v_max.max(st.max_speed);
                     iterations[0] += st.iterations[0] as u64;
                     iterations[1] += st.iterations[1] as u64;
                 }
@@ -98,7 +101,7 @@ fn main() {
         let expected = 1000.0 * 9.81;
         let per = substeps.max(1) as f64;
         println!(
-            "| {} ({sim}) | {:.2} | {:.2} | {:.1} | {:.2} | {:+.2} % |",
+            "| {} ({sim}) | {:.2} | {:.2} | {:.1} | {:.2} | {:+.2} % | {v_max:.3} |",
             fluid.sim(),
             iterations[1] as f64 / per,
             iterations[0] as f64 / per,

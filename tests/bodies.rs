@@ -8,9 +8,9 @@ use common::bodies::{assert_nobody_inside, frame, level, start, start_on};
 use common::{assert_sane, gpu, serial};
 use glam::Vec3;
 use onde_engine::{Level, Scene};
-use onde_sph::{Sim, Solver};
 use onde_sph::cpu::{BodyInputs, body_impulses};
 use onde_sph::gpu_types::{GpuCollider, SimParams};
+use onde_sph::{Sim, Solver};
 
 fn v3(a: [f32; 4]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])

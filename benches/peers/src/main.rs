@@ -46,6 +46,8 @@ struct Run {
     /// Onde's mean and max compression, worst frame (salva's is not read).
     compression: Option<(f64, f64)>,
     escaped: usize,
+    /// Onde: the fastest particle at the end of any sub-step (m/s).
+    v_max: f32,
     /// Onde: milliseconds per stage summed over the run's sub-steps, and
     /// the stages' names.
     stages: Vec<f64>,
@@ -62,6 +64,7 @@ impl Run {
             self.compression = Some((mean.max(s.mean_density_error), max.max(s.max_density_error)));
         }
         if let Some(s) = stats {
+            self.v_max = self.v_max.max(s.max_speed);
             self.iterations[0] += s.iterations[0] as u64;
             self.iterations[1] += s.iterations[1] as u64;
         }
@@ -218,8 +221,13 @@ fn row(n: usize, name: &str, run: &Run, salva_wall: f64) {
         ),
         None => ("—".into(), "—".into()),
     };
+    let v_max = if run.v_max > 0.0 {
+        format!("{:.2}", run.v_max)
+    } else {
+        "—".into()
+    };
     println!(
-        "| {n} | {name} | {:.1} | {:.2} | {:.1} | {iterations} | {compression} | {} |",
+        "| {n} | {name} | {:.1} | {:.2} | {:.1} | {iterations} | {compression} | {v_max} | {} |",
         run.per_second(),
         run.wall / salva_wall,
         run.substeps as f64 / run.frames.max(1) as f64,
@@ -252,9 +260,9 @@ fn main() {
     );
     drop(adapter);
     println!(
-        "| particles | run | wall s / simulated s | wall / salva's | sub-steps / frame | iterations / sub-step (div / density) | compression, worst frame (mean / max) | escaped |"
+        "| particles | run | wall s / simulated s | wall / salva's | sub-steps / frame | iterations / sub-step (div / density) | compression, worst frame (mean / max) | fastest (m/s) | escaped |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|");
     let mut stages_after = Vec::new();
     for c in cells {
         let (mut params, particles) = salva_dam_break(c);

@@ -49,10 +49,14 @@ pub const POINTER_STRENGTH_RANGE: std::ops::RangeInclusive<f32> = 0.0..=200.0;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct FrameTimes {
     pub frame_ms: f32,
-    /// CPU time to record the simulation's passes.
+    /// CPU time of the simulation's step: recording its passes (GPU), or
+    /// running its sub-steps (CPU backend).
     pub record_ms: f32,
-    /// GPU time of one sub-step, per stage ([`FrameTimes::stage_names`]),
-    /// where timestamps exist.
+    /// Whether the sub-steps ran on the CPU (`record_ms` is then their
+    /// cost).
+    pub on_cpu: bool,
+    /// Time of one sub-step per stage ([`FrameTimes::stage_names`]): GPU
+    /// timestamps where they exist, or the CPU backend's wall clock.
     pub stages: Option<[f32; DFSPH_STAGES.len()]>,
     pub stage_names: &'static [&'static str],
     /// What the pressure solves of a recent frame did (DFSPH).
@@ -65,4 +69,17 @@ pub struct FrameTimes {
     /// GPU time of the see-through pass (the water's composite).
     pub see_through_gpu_ms: Option<f32>,
     pub report: StepReport,
+}
+
+impl FrameTimes {
+    /// What one sub-step of the last frame cost (ms): its stages' time
+    /// (GPU timestamps, or the CPU backend's wall clock), else the CPU
+    /// backend's whole step over its sub-steps; `None` where neither is
+    /// known.
+    pub fn substep_ms(&self) -> Option<f32> {
+        let stages = self.stages.map(|s| s.iter().sum::<f32>());
+        let n = self.report.substeps;
+        let whole = (self.on_cpu && n > 0).then(|| self.record_ms / n as f32);
+        stages.or(whole).filter(|ms| *ms > 0.0)
+    }
 }

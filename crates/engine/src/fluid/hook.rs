@@ -23,6 +23,11 @@ const MAX_FRAME_DT: f32 = 0.1;
 /// Frame time the sub-step budget aims under (18 frames per second, a
 /// margin over the 15 a software adapter must hold).
 const TARGET_FRAME_S: f32 = 1.0 / 18.0;
+/// Share of a frame slower than [`TARGET_FRAME_S`] the simulation may take:
+/// where the renderer alone is slow (a software adapter), the fluid still
+/// gets this much of each frame rather than one sub-step, so it runs closer
+/// to real time at a frame rate at most a quarter lower.
+const SIM_SHARE: f32 = 0.25;
 
 pub struct SphHook {
     device: Option<wgpu::Device>,
@@ -216,9 +221,15 @@ impl SphHook {
             self.times.report = StepReport::default();
             return;
         }
-        // halve on a slow frame, grow by one on a fast one
+        // a slow frame: as many sub-steps as fit in the simulation's share
+        // of it (halve where a sub-step's cost is not known); a fast one:
+        // one more
         if dt > TARGET_FRAME_S {
-            self.budget = (self.budget / 2).max(1);
+            self.budget = match self.times.substep_ms() {
+                Some(ms) => (SIM_SHARE * dt * 1e3 / ms).floor() as u32,
+                None => self.budget / 2,
+            }
+            .clamp(1, onde_sph::MAX_SUBSTEPS);
         } else if dt < 0.75 * TARGET_FRAME_S {
             self.budget = (self.budget + 1).min(onde_sph::MAX_SUBSTEPS);
         }
@@ -237,6 +248,7 @@ impl SphHook {
         let t = Instant::now();
         self.times.report = fluid.step_planned(encoder, plan);
         self.times.record_ms = t.elapsed().as_secs_f32() * 1e3;
+        self.times.on_cpu = fluid.sim() == onde_sph::Sim::Cpu;
     }
 }
 
