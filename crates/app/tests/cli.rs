@@ -41,14 +41,31 @@ fn bad_arguments_are_refused_by_name() {
 fn sim_picks_the_backend_and_refuses_unknown_ones() {
     let (code, _, err) = onde(&["--sim", "fast", "--headless", "--frames", "1"]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("--sim") && err.contains("auto, gpu or cpu"), "{err}");
+    assert!(
+        err.contains("--sim") && err.contains("auto, gpu or cpu"),
+        "{err}"
+    );
     let tmp = std::env::temp_dir();
-    let args = ["--headless", "--level", "pool", "--particles", "1000", "--frames", "2"];
+    let args = [
+        "--headless",
+        "--level",
+        "pool",
+        "--particles",
+        "1000",
+        "--frames",
+        "2",
+    ];
     let out = common::run_in(&tmp, &args, &[("ONDE_SIM", "fast")]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("ONDE_SIM") && err.contains("auto, gpu or cpu"), "{err}");
-    for (sim, says) in [("cpu", "simulated on the CPU"), ("gpu", "simulated on the GPU")] {
+    assert!(
+        err.contains("ONDE_SIM") && err.contains("auto, gpu or cpu"),
+        "{err}"
+    );
+    for (sim, says) in [
+        ("cpu", "simulated on the CPU"),
+        ("gpu", "simulated on the GPU"),
+    ] {
         let with: Vec<&str> = args.iter().copied().chain(["--sim", sim]).collect();
         let out = common::run_in(&tmp, &with, &[("ONDE_SIM", "fast")]);
         let err = String::from_utf8_lossy(&out.stderr);

@@ -6,12 +6,13 @@
 //! oldest give way. Renderers draw them straight from
 //! [`crate::Fluid::foam_buffers`].
 
-use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
 use onde_gpu::bindings;
 
 use crate::FluidError;
+/// The foam passes' uniform (its layout is the GPU's, next to the others).
+pub use crate::gpu_types::FoamParams;
 use crate::layout::{self, Binding};
 use crate::shaders::{self, compute_pipeline};
 
@@ -131,36 +132,6 @@ impl FoamSettings {
             "at most foam.bubble_above",
         )
     }
-}
-
-/// `FoamParams` in `shaders/sph/foam_common.wgsl`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct FoamParams {
-    /// The fluid's gravity (m/s²).
-    pub gravity: [f32; 3],
-    /// The frame's simulated time (s).
-    pub dt: f32,
-    /// [`FoamSettings::capacity`].
-    pub capacity: u32,
-    /// The random numbers' seed; changes every frame.
-    pub seed: u32,
-    /// [`FoamSettings::lifetime`] (s).
-    pub lifetime: f32,
-    /// [`FoamSettings::rate`] (per fluid particle per second).
-    pub rate: f32,
-    /// [`FoamSettings::trapped_air`] (m/s).
-    pub trapped_air: [f32; 2],
-    /// [`FoamSettings::kinetic`] (J/kg).
-    pub kinetic: [f32; 2],
-    /// [`FoamSettings::buoyancy`] (g).
-    pub buoyancy: f32,
-    /// [`FoamSettings::drag`] (0–1).
-    pub drag: f32,
-    /// [`FoamSettings::spray_below`].
-    pub spray_below: u32,
-    /// [`FoamSettings::bubble_above`].
-    pub bubble_above: u32,
 }
 
 impl FoamParams {

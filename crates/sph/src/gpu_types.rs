@@ -200,3 +200,33 @@ pub struct GpuSolverHead {
     pub frame: GpuFrameStats,
     pub ctl: [GpuSolverCtl; 2],
 }
+
+/// `FoamParams` in `shaders/sph/foam_common.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct FoamParams {
+    /// The fluid's gravity (m/s²).
+    pub gravity: [f32; 3],
+    /// The frame's simulated time (s).
+    pub dt: f32,
+    /// [`crate::FoamSettings::capacity`].
+    pub capacity: u32,
+    /// The random numbers' seed; changes every frame.
+    pub seed: u32,
+    /// [`crate::FoamSettings::lifetime`] (s).
+    pub lifetime: f32,
+    /// [`crate::FoamSettings::rate`] (per fluid particle per second).
+    pub rate: f32,
+    /// [`crate::FoamSettings::trapped_air`] (m/s).
+    pub trapped_air: [f32; 2],
+    /// [`crate::FoamSettings::kinetic`] (J/kg).
+    pub kinetic: [f32; 2],
+    /// [`crate::FoamSettings::buoyancy`] (g).
+    pub buoyancy: f32,
+    /// [`crate::FoamSettings::drag`] (0–1).
+    pub drag: f32,
+    /// [`crate::FoamSettings::spray_below`].
+    pub spray_below: u32,
+    /// [`crate::FoamSettings::bubble_above`].
+    pub bubble_above: u32,
+}

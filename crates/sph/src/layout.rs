@@ -5,7 +5,7 @@
 use onde_gpu::bindings::{slot, storage, uniform};
 
 use crate::MAX_COLLIDERS;
-use crate::foam::FoamParams;
+use crate::gpu_types::FoamParams;
 use crate::gpu_types::{GpuCollider, SimParams};
 
 /// Where each of the fluid's buffers is bound in group 0: 1..=11 as in

@@ -36,7 +36,9 @@ mod layout;
 pub mod output;
 mod params;
 mod particle;
+mod plan;
 mod readback;
+mod relaxation;
 pub mod setup;
 internal! { mod shaders; }
 pub mod solver_stats;
@@ -48,17 +50,16 @@ mod validate;
 pub use bodies::{BodyForces, BodyImpulse};
 pub use contract::{minimum_limits, optional_features, required_features, required_limits};
 pub use error::FluidError;
-pub use fluid::{
-    DebugState, Fluid, RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, StepPlan, StepReport,
-    WCSPH_COAST,
-};
+pub use fluid::{DebugState, Fluid};
 pub use foam::{DiffuseKind, DiffuseParticle, FoamSettings};
 pub use params::{
     Aabb, CELL_REACH, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS, Solver,
     substeps,
 };
 pub use particle::{Collider, ColliderShape, MAX_COLLIDERS, Particle, ParticleState, Pointer};
+pub use plan::{StepPlan, StepReport};
 pub use readback::read_buffer;
+pub use relaxation::{RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, WCSPH_COAST};
 pub use sim::{Sim, is_software};
 pub use solver_stats::SolverStats;
 pub use stage::{DFSPH_STAGES, STAGES, Stage};

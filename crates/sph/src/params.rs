@@ -377,3 +377,30 @@ pub fn substeps(dt: f32, max_dt: f32, max_substeps: u32) -> (u32, f32) {
     let n = ((dt / max_dt).ceil() as u32).clamp(1, max_substeps);
     (n, (dt / n as f32).min(max_dt))
 }
+
+/// The derived parameters of `new` if it changes only what a running fluid
+/// may change from `old`; else [`FluidError::NeedsRebuild`] names the first
+/// field that needs a new fluid.
+pub(crate) fn live_change(
+    old: &FluidParams,
+    new: &FluidParams,
+) -> Result<DerivedParams, FluidError> {
+    let derived = new.derive()?;
+    let fixed = [
+        (
+            "particle_spacing",
+            old.particle_spacing == new.particle_spacing,
+        ),
+        (
+            "smoothing_ratio",
+            old.smoothing_ratio == new.smoothing_ratio,
+        ),
+        ("rest_density", old.rest_density == new.rest_density),
+        ("container", old.container == new.container),
+        ("solver", old.solver == new.solver),
+    ];
+    if let Some((name, _)) = fixed.iter().find(|(_, same)| !same) {
+        return Err(FluidError::NeedsRebuild { name });
+    }
+    Ok(derived)
+}

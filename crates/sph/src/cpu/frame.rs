@@ -159,11 +159,11 @@ impl CpuFluid {
     /// parameters, the external forces cleared (as the GPU's are), the
     /// velocities and warm starts cleared on the same schedule.
     pub fn relax(&mut self) {
-        let (count, coast) = crate::fluid::relax_schedule(self.params.solver);
+        let (count, coast) = crate::relaxation::relax_schedule(self.params.solver);
         if count == 0 || self.pos.is_empty() {
             return;
         }
-        let (sp, still) = crate::fluid::relax_setup(
+        let (sp, still) = crate::relaxation::relax_setup(
             &self.params,
             &self.derived,
             self.pos.len() as u32,

@@ -146,7 +146,7 @@ impl CpuFluid {
     }
     /// Changes the parameters [`crate::Fluid::set_params`] may change live.
     pub fn set_params(&mut self, params: FluidParams) -> Result<(), FluidError> {
-        self.derived = crate::fluid::live_change(&self.params, &params)?;
+        self.derived = crate::params::live_change(&self.params, &params)?;
         self.params = params;
         Ok(())
     }

@@ -29,21 +29,6 @@ use buffers::{Buffers, vec4s};
 pub use debug::DebugState;
 use onde_gpu::PassTimer;
 use onde_gpu::bindings;
-pub use relax::{RELAX_SUBSTEPS_DFSPH, RELAX_SUBSTEPS_WCSPH, WCSPH_COAST};
-pub(crate) use relax::{relax_schedule, relax_setup};
-pub use step::StepPlan;
-
-/// What one [`Fluid::step`] did.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct StepReport {
-    /// Sub-steps taken.
-    pub substeps: u32,
-    /// Each one's length (s).
-    pub substep_dt: f32,
-    /// Simulated seconds: `substeps * substep_dt`, less than the requested
-    /// dt when the sub-step cap bites.
-    pub simulated: f32,
-}
 
 struct Pipelines {
     hash: wgpu::ComputePipeline,
@@ -234,7 +219,7 @@ impl Fluid {
     /// (stiffness, viscosity, gravity, walls, sub-steps...). Spacing,
     /// smoothing ratio, density and container need a new `Fluid`.
     pub fn set_params(&mut self, params: FluidParams) -> Result<(), FluidError> {
-        let derived = live_change(&self.params, &params)?;
+        let derived = crate::params::live_change(&self.params, &params)?;
         if let Some(cpu) = &mut self.cpu {
             cpu.set_params(params)?;
         }
@@ -412,31 +397,4 @@ impl Fluid {
         ms.truncate(self.stages().len());
         Some(ms)
     }
-}
-
-/// The derived parameters of `new` if it changes only what a running fluid
-/// may change from `old`; else [`FluidError::NeedsRebuild`] names the first
-/// field that needs a new fluid.
-pub(crate) fn live_change(
-    old: &FluidParams,
-    new: &FluidParams,
-) -> Result<DerivedParams, FluidError> {
-    let derived = new.derive()?;
-    let fixed = [
-        (
-            "particle_spacing",
-            old.particle_spacing == new.particle_spacing,
-        ),
-        (
-            "smoothing_ratio",
-            old.smoothing_ratio == new.smoothing_ratio,
-        ),
-        ("rest_density", old.rest_density == new.rest_density),
-        ("container", old.container == new.container),
-        ("solver", old.solver == new.solver),
-    ];
-    if let Some((name, _)) = fixed.iter().find(|(_, same)| !same) {
-        return Err(FluidError::NeedsRebuild { name });
-    }
-    Ok(derived)
 }

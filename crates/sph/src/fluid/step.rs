@@ -9,51 +9,7 @@ use crate::dfsph::recorded_iterations;
 use crate::gpu_types::{GpuCollider, SimParams};
 use crate::params::substeps;
 use crate::validate::num_bodies;
-use crate::{MAX_SUBSTEPS, StepReport};
-
-/// One frame's sub-steps, computed once ([`Fluid::plan`]) and handed to
-/// everything that must agree on them: the rigid bodies advance by
-/// [`StepPlan::simulated`], then [`Fluid::step_planned`] records exactly
-/// these sub-steps, whatever read-back arrived in between.
-///
-/// ```
-/// let plan = onde_sph::StepPlan { count: 4, dt: 0.004 };
-/// assert!((plan.simulated() - 0.016).abs() < 1e-9);
-/// ```
-///
-/// A frame with rigid bodies of the host's own, in this order:
-///
-/// ```no_run
-/// # fn frame(fluid: &mut onde_sph::Fluid, device: &wgpu::Device, queue: &wgpu::Queue,
-/// #          advance_bodies: impl FnOnce(f32, Option<onde_sph::BodyForces>) -> Vec<onde_sph::Collider>)
-/// # -> Result<(), onde_sph::FluidError> {
-/// let plan = fluid.plan(1.0 / 60.0);
-/// // the fluid's force on each body, from the previous frame: waits for its
-/// // read-back if the GPU is still on that frame
-/// let forces = fluid.body_forces();
-/// // the host's bodies advance by exactly the time the fluid will simulate
-/// let colliders = advance_bodies(plan.simulated(), forces);
-/// fluid.set_colliders(&colliders)?; // bodies first: `coupled` colliders lead
-/// let mut encoder = device.create_command_encoder(&Default::default());
-/// fluid.step_planned(&mut encoder, plan);
-/// queue.submit([encoder.finish()]);
-/// fluid.fetch_timings();
-/// # Ok(()) }
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct StepPlan {
-    /// Sub-steps in the frame (0: nothing to simulate).
-    pub count: u32,
-    /// Each one's length (s).
-    pub dt: f32,
-}
-
-impl StepPlan {
-    /// Simulated seconds: `count * dt`.
-    pub fn simulated(&self) -> f32 {
-        self.count as f32 * self.dt
-    }
-}
+use crate::{MAX_SUBSTEPS, StepPlan, StepReport};
 
 impl Fluid {
     /// Sub-steps `step(dt)` would take, and their length: WCSPH's acoustic
