@@ -13,7 +13,7 @@
 use anyhow::{Context, bail};
 use glam::{Mat4, Vec3};
 use onde_sph::setup::{fill_box, remove_inside};
-use onde_sph::{Aabb, Collider, ColliderShape, Fluid, FluidParams};
+use onde_sph::{Aabb, Collider, ColliderShape, Fluid, FluidParams, Sim};
 use onde_water::{Particles, SceneTextures, WaterConfig, WaterRenderer, WaterStyle, WaterView};
 
 mod scene;
@@ -91,7 +91,9 @@ impl App {
             params.particle_spacing,
         );
         remove_inside(&mut particles, &[obstacle], params.particle_spacing);
-        let mut fluid = Fluid::new(&device, &queue, params, &particles)?;
+        // the GPU's compute passes, or the CPU backend on a software
+        // rasterizer: the same API and buffers either way
+        let mut fluid = Fluid::with_sim(&device, &queue, params, &particles, Sim::Auto)?;
         fluid.set_colliders(&[obstacle])?;
         fluid.set_foam(Some(Default::default()))?;
         let water = WaterRenderer::new(
