@@ -38,6 +38,16 @@ pub struct StepPlan {
 }
 
 impl StepPlan {
+    /// A frame of `dt` seconds in equal sub-steps no longer than `bound`,
+    /// at most `max_substeps` of them; with `budget`, at most that many
+    /// sub-steps' worth is simulated (a slow machine runs the fluid slower
+    /// than real time). Both backends plan with it.
+    pub(crate) fn for_frame(dt: f32, bound: f32, max_substeps: u32, budget: Option<u32>) -> Self {
+        let dt = budget.map_or(dt, |b| dt.min(b.max(1) as f32 * bound));
+        let (count, dt) = crate::substeps(dt, bound, max_substeps);
+        Self { count, dt }
+    }
+
     /// Simulated seconds: `count * dt`.
     pub fn simulated(&self) -> f32 {
         self.count as f32 * self.dt

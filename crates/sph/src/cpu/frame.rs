@@ -12,7 +12,6 @@ use super::{CpuFluid, CpuStages};
 use crate::dfsph::recorded_iterations;
 use crate::foam::{FoamParams, FoamSettings};
 use crate::gpu_types::{GpuCollider, SimParams};
-use crate::params::substeps;
 use crate::validate::num_bodies;
 use crate::{
     BodyForces, BodyImpulse, DiffuseParticle, FluidError, MAX_SUBSTEPS, Solver, SolverStats,
@@ -60,16 +59,13 @@ impl CpuFluid {
 
     /// As [`crate::Fluid::plan`].
     pub fn plan(&self, dt: f32) -> StepPlan {
-        let (count, dt) = substeps(dt, self.substep_bound(dt), self.params.max_substeps);
-        StepPlan { count, dt }
+        StepPlan::for_frame(dt, self.substep_bound(dt), self.params.max_substeps, None)
     }
 
     /// As [`crate::Fluid::plan_within`].
     pub fn plan_within(&self, dt: f32, budget: u32) -> StepPlan {
         let bound = self.substep_bound(dt);
-        let dt = dt.min(budget.max(1) as f32 * bound);
-        let (count, dt) = substeps(dt, bound, self.params.max_substeps);
-        StepPlan { count, dt }
+        StepPlan::for_frame(dt, bound, self.params.max_substeps, Some(budget))
     }
 
     /// One frame of `dt` seconds, split into sub-steps exactly as

@@ -7,7 +7,6 @@ use super::Fluid;
 use super::buffers::SLOT;
 use crate::dfsph::recorded_iterations;
 use crate::gpu_types::{GpuCollider, SimParams};
-use crate::params::substeps;
 use crate::validate::num_bodies;
 use crate::{MAX_SUBSTEPS, StepPlan, StepReport};
 
@@ -23,24 +22,15 @@ impl Fluid {
     /// The sub-steps of a frame of `dt` seconds, from the newest read-back
     /// (see [`Fluid::substeps_for`]).
     pub fn plan(&self, dt: f32) -> StepPlan {
-        if let Some(cpu) = &self.cpu {
-            return cpu.plan(dt);
-        }
-        let (count, dt) = substeps(dt, self.substep_bound(dt), self.params.max_substeps);
-        StepPlan { count, dt }
+        StepPlan::for_frame(dt, self.substep_bound(dt), self.params.max_substeps, None)
     }
 
     /// As [`Fluid::plan`], with at most `budget` sub-steps: a frame longer
     /// than they can cover is simulated short (the fluid runs slower than
     /// real time rather than stall a slow machine).
     pub fn plan_within(&self, dt: f32, budget: u32) -> StepPlan {
-        if let Some(cpu) = &self.cpu {
-            return cpu.plan_within(dt, budget);
-        }
         let bound = self.substep_bound(dt);
-        let dt = dt.min(budget.max(1) as f32 * bound);
-        let (count, dt) = substeps(dt, bound, self.params.max_substeps);
-        StepPlan { count, dt }
+        StepPlan::for_frame(dt, bound, self.params.max_substeps, Some(budget))
     }
 
     /// The longest sub-step a frame of `dt` may take now (s).
