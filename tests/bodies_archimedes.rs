@@ -4,11 +4,12 @@
 
 mod common;
 
-use common::bodies::{assert_nobody_inside, frame, level, start, submerged_fraction, volume_level};
+use common::bodies::{assert_nobody_inside, frame, level, start};
 use common::{assert_sane, serial};
 use glam::{Quat, Vec3};
 use onde_engine::Scene;
 use onde_engine::bodies::BodyWorld;
+use onde_engine::bodies::measure::{submerged_fraction, volume_level};
 use onde_sph::Fluid;
 
 /// What the Archimedes tank showed in its sixth second, per plank.

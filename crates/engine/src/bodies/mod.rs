@@ -13,11 +13,15 @@ use rapier3d::prelude::*;
 use crate::level::{Body, MeshKind};
 use crate::scene::{EntityId, Scene};
 
+mod coupling;
+pub mod measure;
 mod shapes;
 mod state;
 mod world;
 
-use shapes::{drag_force, waterplane};
+use shapes::drag_force;
+
+pub use coupling::{Coupled, HeldForce, Push};
 
 pub use state::BodyState;
 pub use world::{BodyWorld, advance_bodies};
@@ -29,9 +33,6 @@ const WALL: f32 = 1.0;
 /// a ball thrown at the floor at 5 m/s sinks into it by about 1 mm before
 /// the contact holds it (at one 1/60 s step: 6 mm).
 const MAX_BODY_STEP: f32 = 1.0 / 240.0;
-/// Standard gravity (m/s²): the scale of the fluid's force at which a body
-/// counts as wholly wet, in a level with weaker gravity or none too.
-const STANDARD_GRAVITY: f32 = 9.81;
 
 fn v(a: Vec3) -> glamx::Vec3 {
     glamx::Vec3::from_array(a.to_array())
@@ -63,17 +64,8 @@ pub struct Bodies {
     /// Dynamic entities, in the order of their fluid colliders.
     dynamic: Vec<(EntityId, RigidBodyHandle)>,
     kinematic: Vec<(EntityId, RigidBodyHandle)>,
-    /// The fluid's mean force and torque on each dynamic body over the last
-    /// two frames read back; held until the next read-back arrives.
-    fluid: Vec<(Vec3, Vec3)>,
-    /// The frame read back before the last; `None` until the first one
-    /// arrives, and until then the bodies wait where they are.
-    previous: Option<BodyForces>,
-    /// How far behind the bodies the held force is (s): the time they have
-    /// moved on since the mean pose it was measured at, half the two
-    /// frames it averages (each frame's impulse is its sweep's, centred
-    /// half a frame back).
-    lag: f32,
+    /// The fluid's force and torque held on each dynamic body.
+    held: Vec<HeldForce>,
     /// Per body: impulse received from the fluid minus impulse applied
     /// (N s): what the body is still owed, for momentum budgets.
     owed: Vec<Vec3>,
@@ -81,31 +73,12 @@ pub struct Bodies {
     added: Vec<AddedMass>,
 }
 
-/// The water a body carries along. The fluid answers a body's motion a
-/// frame late, and the water a light body pushes can outweigh it (under
-/// the harbour's planks, about three times their mass): a plank falling
-/// into the water at 0.45 m/s was sent back up at 0.96 m/s, and bounced
-/// on for seconds. So rapier moves each body with an added mass m_a =
-/// ρ0 V w, where V is the body's volume and w = |F| / (ρ0 V g) (at most 1)
-/// is how wet the fluid's held force F says it is: w = 0 in the air, its
-/// submerged share when it floats at rest, 1 under water or in a slam.
-/// Gravity acts on its own mass only. A slam's late impulse then bounces the
-/// plank back at about 0.16 of its speed instead of 2.1 (the raft test
-/// measures 0.28). The price: the body
-/// answers the fluid more slowly (steady drift, buoyancy and drag are
-/// unchanged), and each frame the added mass holds back m_a Δv of
-/// the fluid's impulse, which [`Bodies::withheld_momentum`] counts.
+/// The water a body carries along ([`Coupled::push`]: a slam's late
+/// impulse bounces a plank back at about 0.16 of its speed instead of 2.1;
+/// the raft test measures 0.28), and the momentum that held back.
 #[derive(Clone, Copy, Debug)]
 struct AddedMass {
-    /// The body's own mass (kg), centre of mass, principal moments of
-    /// inertia and their frame, in the body.
-    own: f32,
-    com: Vec3,
-    moments: Vec3,
-    frame: Quat,
-    /// Its volume (m³) and shape.
-    volume: f32,
-    shape: MeshKind,
+    coupled: Coupled,
     /// m_a for this frame (kg).
     now: f32,
     /// The momentum it has held back so far, less the lag term's impulses
@@ -145,14 +118,8 @@ impl Bodies {
                 .build();
             let handle = set.insert(body);
             let collider = builder.density(density).friction(0.6).build();
-            let own = collider.mass_properties();
             added.push(AddedMass {
-                own: own.mass(),
-                com: g(own.local_com),
-                moments: g(own.principal_inertia()),
-                frame: Quat::from_array(own.principal_inertia_local_frame.to_array()),
-                volume: own.mass() / density,
-                shape: e.mesh,
+                coupled: Coupled::from_mass(collider.mass_properties(), density, e.mesh),
                 now: 0.0,
                 withheld: Vec3::ZERO,
             });
@@ -195,7 +162,7 @@ impl Bodies {
                 );
             }
         }
-        let fluid = vec![(Vec3::ZERO, Vec3::ZERO); dynamic.len()];
+        let held = vec![HeldForce::default(); dynamic.len()];
         let owed = vec![Vec3::ZERO; dynamic.len()];
         Self {
             pipeline: PhysicsPipeline::new(),
@@ -213,36 +180,23 @@ impl Bodies {
             rest_density: params.rest_density,
             dynamic,
             kinematic,
-            fluid,
-            previous: None,
-            lag: 0.0,
+            held,
             owed,
             added,
         }
     }
 
-    /// Takes in what the fluid gave the bodies in a frame. The force that
-    /// acts until the next one arrives is the mean over this frame and the
-    /// one before: the fluid's answer to a body's motion is a frame late,
-    /// and a light body (a plank of 250 kg/m³) then rang at two frames'
-    /// period, ±5 cm/s for ever, under the last frame's force alone. Over a
-    /// run every impulse is applied once (see [`Bodies::owed_impulses`]).
+    /// Takes in what the fluid gave the bodies in a frame; each body holds
+    /// the mean over it and the one before ([`HeldForce`]). Over a run every
+    /// impulse is applied once (see [`Bodies::owed_impulses`]).
     pub fn receive(&mut self, forces: BodyForces) {
         if forces.simulated <= 0.0 || forces.bodies.len() != self.dynamic.len() {
             return;
         }
-        let prev = self.previous.as_ref();
-        let time = forces.simulated + prev.map_or(0.0, |p| p.simulated);
-        for (b, now) in forces.bodies.iter().enumerate() {
-            let before = prev.map_or(Default::default(), |p| p.bodies[b]);
-            self.fluid[b] = (
-                (now.impulse + before.impulse) / time,
-                (now.angular_impulse + before.angular_impulse) / time,
-            );
-            self.owed[b] += now.impulse;
+        for ((held, owed), now) in self.held.iter_mut().zip(&mut self.owed).zip(&forces.bodies) {
+            held.receive(*now, forces.simulated);
+            *owed += now.impulse;
         }
-        self.lag = 0.5 * time;
-        self.previous = Some(forces);
     }
 
     /// Per body, the impulse the fluid gave that has not been applied yet
@@ -261,8 +215,8 @@ impl Bodies {
     }
 
     /// The fluid's force and torque now acting on each dynamic body.
-    pub fn fluid_forces(&self) -> &[(Vec3, Vec3)] {
-        &self.fluid
+    pub fn fluid_forces(&self) -> Vec<(Vec3, Vec3)> {
+        self.held.iter().map(|h| (h.force, h.torque)).collect()
     }
 
     /// Takes the fluid's gravity and rest density, which the panel changes
@@ -291,7 +245,8 @@ impl Bodies {
         // until the fluid's first answer the bodies hold still: one frame
         // of free fall into still water came back as a kick that threw a
         // plank of 500 kg/m³ 12 cm clear of the surface
-        if dt <= 0.0 || !dt.is_finite() || self.dynamic.is_empty() || self.previous.is_none() {
+        let waiting = self.held.first().is_none_or(|h| !h.ready());
+        if dt <= 0.0 || !dt.is_finite() || self.dynamic.is_empty() || waiting {
             return;
         }
         for (id, handle) in &self.kinematic {
@@ -299,75 +254,57 @@ impl Bodies {
                 b.set_next_kinematic_position(Pose::from_parts(v(e.position), q(e.rotation)));
             }
         }
-        let wet_scale = self.gravity.length().max(STANDARD_GRAVITY);
         let mut before = Vec::with_capacity(self.dynamic.len());
-        for ((((id, handle), (force, torque)), owed), added) in self
+        for (((id, handle), held), (owed, added)) in self
             .dynamic
             .iter()
-            .zip(&self.fluid)
-            .zip(&mut self.owed)
-            .zip(&mut self.added)
+            .zip(&self.held)
+            .zip(self.owed.iter_mut().zip(&mut self.added))
         {
             let (Some(e), Some(b)) = (scene.get(*id), self.set.get_mut(*handle)) else {
                 before.push(None);
                 continue;
             };
             before.push(Some(g(b.linvel())));
-            *owed -= *force * dt;
-            let displaced = self.rest_density * added.volume;
-            let wet = force.length() / (displaced * wet_scale);
-            let wet = if wet.is_finite() { wet.min(1.0) } else { 0.0 };
-            added.now = wet * displaced;
-            let share = added.now / added.own;
+            *owed -= held.force * dt;
+            let c = &added.coupled;
+            let push = c.push(
+                held,
+                e.rotation,
+                g(b.linvel()),
+                self.gravity,
+                self.rest_density,
+                dt,
+            );
+            added.now = push.added_mass;
+            let share = added.now / c.own;
             b.set_additional_mass_properties(
                 MassProperties::with_principal_inertia_frame(
-                    v(added.com),
+                    v(c.com),
                     added.now,
-                    v(share * added.moments),
-                    q(added.frame),
+                    v(share * c.moments),
+                    q(c.frame),
                 ),
                 false,
             );
             b.recompute_mass_properties_from_colliders(&self.colliders);
             b.reset_forces(false);
             b.reset_torques(false);
-            // rapier's gravity pulls the added mass too: that water floats
-            let mut f = *force - added.now * self.gravity;
-            // the held force is the buoyancy of where the body was `lag`
-            // ago, and a spring that pulls towards where the body was
-            // feeds its bobbing (a delayed restoring force −K x(t − τ) is
-            // −K x + K τ v: negative damping K τ). Add back the K τ v the
-            // delay took, K = ρ0 |g| A the buoyancy's stiffness at the
-            // waterline, at most what stops the body within the frame
-            // how much of it is under water, from the held force's share
-            // of its whole buoyancy (w above is scaled to at least 9.81
-            // m/s², and counts drag in any direction)
-            let down = self.gravity.normalize_or_zero();
-            let afloat = -force.dot(down) / (displaced * self.gravity.length());
-            let afloat = if afloat.is_finite() {
-                afloat.clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let stiffness = self.rest_density
-                * self.gravity.length()
-                * waterplane(added.shape, e.rotation, down, afloat);
-            let damping = (stiffness * self.lag).min(b.mass() / dt);
-            let lag_force = -damping * g(b.linvel()).dot(down) * down;
-            f += lag_force;
-            // the fluid never feels it: the momentum budget counts it
-            added.withheld -= lag_force * dt;
+            let mut f = push.force;
+            // the fluid never feels the lag's damping: the momentum budget
+            // counts it
+            added.withheld -= push.lag_force * dt;
             if let Some(target) = e.drag_target {
                 f += drag_force(
                     b.mass(),
-                    self.gravity * (added.own / b.mass()),
+                    self.gravity * (c.own / b.mass()),
                     target - g(b.translation()),
                     g(b.linvel()),
                 );
             }
             let wake = f.length_squared() > 0.0 || e.drag_target.is_some();
             b.add_force(v(f), wake);
-            b.add_torque(v(*torque), wake);
+            b.add_torque(v(push.torque), wake);
         }
         let steps = (dt / MAX_BODY_STEP).ceil().max(1.0);
         self.params.dt = dt / steps;
@@ -409,9 +346,9 @@ impl Bodies {
     pub fn states(&self, scene: &Scene) -> Vec<BodyState> {
         self.dynamic
             .iter()
-            .zip(&self.fluid)
+            .zip(&self.held)
             .zip(&self.added)
-            .filter_map(|(((id, _), (force, _)), added)| {
+            .filter_map(|(((id, _), held), added)| {
                 let e = scene.get(*id)?;
                 Some(BodyState {
                     name: e.name.clone(),
@@ -419,8 +356,8 @@ impl Bodies {
                     orientation: e.rotation,
                     velocity: e.velocity,
                     angular_velocity: e.angular_velocity,
-                    mass: added.own,
-                    fluid_force: *force,
+                    mass: added.coupled.own,
+                    fluid_force: held.force,
                 })
             })
             .collect()

@@ -77,9 +77,11 @@ impl FrameTimes {
     /// backend's whole step over its sub-steps; `None` where neither is
     /// known.
     pub fn substep_ms(&self) -> Option<f32> {
-        let stages = self.stages.map(|s| s.iter().sum::<f32>());
-        let n = self.report.substeps;
-        let whole = (self.on_cpu && n > 0).then(|| self.record_ms / n as f32);
-        stages.or(whole).filter(|ms| *ms > 0.0)
+        super::budget::substep_ms(
+            self.stages.as_ref().map(|s| &s[..]),
+            self.on_cpu,
+            self.record_ms,
+            self.report.substeps,
+        )
     }
 }

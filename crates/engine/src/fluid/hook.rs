@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use onde_sph::{DFSPH_STAGES, Fluid, FluidError, FluidParams, Pointer, StepReport};
 
+use super::budget::{MAX_FRAME_DT, SubstepBudget};
 use super::build::build_fluid;
 use super::controls::{Controls, FrameTimes};
 use super::panel::{PanelInput, panel};
@@ -16,18 +17,6 @@ use crate::level::Level;
 use crate::render::{Backdrop, FrameContext, Layers, Renderer};
 use crate::scene::Scene;
 use onde_water::{Particles, SceneTextures, WaterConfig, WaterRenderer, WaterStyle, WaterView};
-
-/// The longest frame the fluid takes as one: after a stall (a window drag,
-/// a level load) it does not try to catch up.
-const MAX_FRAME_DT: f32 = 0.1;
-/// Frame time the sub-step budget aims under (18 frames per second, a
-/// margin over the 15 a software adapter must hold).
-const TARGET_FRAME_S: f32 = 1.0 / 18.0;
-/// Share of a frame slower than [`TARGET_FRAME_S`] the simulation may take:
-/// where the renderer alone is slow (a software adapter), the fluid still
-/// gets this much of each frame rather than one sub-step, so it runs closer
-/// to real time at a frame rate at most a quarter lower.
-const SIM_SHARE: f32 = 0.25;
 
 pub struct SphHook {
     device: Option<wgpu::Device>,
@@ -48,9 +37,9 @@ pub struct SphHook {
     pub error: Option<String>,
     level_request: Option<std::path::PathBuf>,
     /// Sub-steps a frame may take now: lowered while frames are slower than
-    /// [`TARGET_FRAME_S`], so a slow machine slows the fluid down instead of
+    /// [`super::budget::TARGET_FRAME_S`], so a slow machine slows the fluid down instead of
     /// spiralling; never above the parameters' `max_substeps`.
-    budget: u32,
+    budget: SubstepBudget,
 }
 
 impl Default for SphHook {
@@ -77,7 +66,7 @@ impl SphHook {
             times: FrameTimes::default(),
             error: None,
             level_request: None,
-            budget: 2,
+            budget: SubstepBudget::default(),
         }
     }
 
@@ -224,21 +213,13 @@ impl SphHook {
         // a slow frame: as many sub-steps as fit in the simulation's share
         // of it (halve where a sub-step's cost is not known); a fast one:
         // one more
-        if dt > TARGET_FRAME_S {
-            self.budget = match self.times.substep_ms() {
-                Some(ms) => (SIM_SHARE * dt * 1e3 / ms).floor() as u32,
-                None => self.budget / 2,
-            }
-            .clamp(1, onde_sph::MAX_SUBSTEPS);
-        } else if dt < 0.75 * TARGET_FRAME_S {
-            self.budget = (self.budget + 1).min(onde_sph::MAX_SUBSTEPS);
-        }
+        let budget = self.budget.update(dt, self.times.substep_ms());
         // one plan for the frame, handed to the bodies and the fluid
         let plan = if self.controls.paused {
             fluid.plan(1.0 / 60.0)
         } else {
             // at most `budget` sub-steps: the fluid runs slower than real time
-            fluid.plan_within(dt.clamp(0.0, MAX_FRAME_DT), self.budget)
+            fluid.plan_within(dt.clamp(0.0, MAX_FRAME_DT), budget)
         };
         if let Some(bodies) = &mut self.bodies
             && let Err(e) = advance_bodies(fluid, bodies, scene, plan)

@@ -3,6 +3,7 @@
 //! (`panel`), drawn as a screen-space water surface (`onde_water`, as any
 //! embedder draws it) or as lit spheres ([`spheres`]).
 
+pub mod budget;
 pub mod build;
 pub mod color;
 pub mod controls;
@@ -10,6 +11,7 @@ pub mod hook;
 mod panel;
 pub mod spheres;
 
+pub use budget::{SubstepBudget, substep_ms};
 pub use build::{FluidOptions, build_fluid, level_fluid};
 pub use color::ColorMode;
 pub use controls::{Controls, FrameTimes};
