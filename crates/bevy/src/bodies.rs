@@ -18,16 +18,12 @@ use bevy_rapier3d::prelude::{
     AdditionalMassProperties, Ccd, Collider, ColliderMassProperties, ExternalForce, Friction,
     MassProperties, RigidBody, Velocity,
 };
-use onde_engine::bodies::{Coupled, HeldForce};
+use onde_engine::bodies::{Coupled, HeldForce, container_walls};
 use onde_engine::level::{Body, EntityDesc, MeshKind};
 
 use crate::bridge::Bridge;
 use crate::components::{FluidBody, FluidCollider, FluidShape, FluidVolume};
 use crate::convert::{from_onde, to_onde};
-
-/// Thickness of the rapier walls the plugin puts around the fluid's
-/// container (m): thick enough that no body crosses one in a frame.
-pub const WALL: f32 = 1.0;
 
 /// A body's coupling to the fluid, kept by the plugin.
 #[derive(Component, Clone, Copy, Debug)]
@@ -48,7 +44,7 @@ pub(crate) fn build(app: &mut App) {
         receive_forces.after(crate::bridge::receive_stats),
     )
     .add_systems(Update, (couple_new_bodies, push_bodies).chain())
-    .add_systems(Update, container_walls);
+    .add_systems(Update, spawn_container_walls);
 }
 
 /// Gives a level's dynamic entity its bevy_rapier body: a ball or a box of
@@ -203,10 +199,11 @@ fn push_bodies(
     }
 }
 
-/// Six fixed slabs just outside the container's faces, as Onde's own
-/// bodies have, so the bodies stay in the fluid's box; made again when the
-/// volume changes, gone with it.
-fn container_walls(
+/// Six fixed slabs just outside the container's faces
+/// (`onde_engine::bodies::container_walls`), as Onde's own bodies have, so
+/// the bodies stay in the fluid's box; made again when the volume changes,
+/// gone with it.
+fn spawn_container_walls(
     mut commands: Commands,
     changed: Query<(Entity, &FluidVolume), Changed<FluidVolume>>,
     volumes: Query<(), With<FluidVolume>>,
@@ -218,21 +215,13 @@ fn container_walls(
         }
     }
     for (entity, volume) in &changed {
-        let (lo, hi) = volume.container();
-        let (center, half) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
-        for axis in 0..3 {
-            for side in [-1.0f32, 1.0] {
-                let mut h = half + Vec3::splat(WALL);
-                h[axis] = 0.5 * WALL;
-                let mut c = center;
-                c[axis] += side * (half[axis] + 0.5 * WALL);
-                commands.spawn((
-                    ContainerWall(entity),
-                    Collider::cuboid(h.x, h.y, h.z),
-                    Friction::coefficient(0.6),
-                    Transform::from_translation(c),
-                ));
-            }
+        for (c, h) in container_walls(volume.params.container) {
+            commands.spawn((
+                ContainerWall(entity),
+                Collider::cuboid(h.x, h.y, h.z),
+                Friction::coefficient(0.6),
+                Transform::from_translation(from_onde(c)),
+            ));
         }
     }
 }

@@ -11,17 +11,7 @@ use onde_bevy::prelude::*;
 
 fn app(args: &Args) -> App {
     let mut app = common::app(args);
-    app.add_systems(
-        Startup,
-        |mut commands: Commands,
-         assets: Res<AssetServer>,
-         mut images: ResMut<Assets<Image>>,
-         args: Res<Args>| {
-            commands.spawn(LevelScene(assets.load("dam_break.ron")));
-            common::spawn_light(&mut commands);
-            common::spawn_camera(&mut commands, &mut images, &args, Transform::IDENTITY);
-        },
-    );
+    app.add_systems(Startup, common::dam_break_scene);
     ready(app)
 }
 

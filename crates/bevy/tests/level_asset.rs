@@ -6,8 +6,8 @@ use std::time::Duration;
 
 use bevy::asset::{AssetPlugin, LoadState};
 use bevy::prelude::*;
-use onde_bevy::level::LevelLoader;
 use onde_bevy::OndeLevel;
+use onde_bevy::level::LevelLoader;
 
 fn app(dir: &std::path::Path) -> App {
     let mut app = App::new();
@@ -42,7 +42,12 @@ fn a_shipped_level_loads_as_onde_reads_it() {
     let mut app = app(std::path::Path::new(dir));
     let (handle, state) = load(&mut app, "harbour.ron");
     assert!(matches!(state, LoadState::Loaded), "{state:?}");
-    let loaded = &app.world().resource::<Assets<OndeLevel>>().get(&handle).unwrap().0;
+    let loaded = &app
+        .world()
+        .resource::<Assets<OndeLevel>>()
+        .get(&handle)
+        .unwrap()
+        .0;
     let onde = onde_engine::load_level(format!("{dir}/harbour.ron")).unwrap();
     assert_eq!(*loaded, onde);
 }
@@ -55,7 +60,10 @@ fn a_level_with_a_mistake_names_file_line_and_column() {
         "/../engine/levels/pool.ron"
     ))
     .unwrap()
-    .replace("viscosity: 0.4,", "viscosity: 0.4,\n        viscositty: 1.0,");
+    .replace(
+        "viscosity: 0.4,",
+        "viscosity: 0.4,\n        viscositty: 1.0,",
+    );
     std::fs::write(dir.path().join("broken.ron"), &text).unwrap();
     let line = text.lines().position(|l| l.contains("viscositty")).unwrap() + 1;
     let mut app = app(dir.path());
@@ -66,6 +74,9 @@ fn a_level_with_a_mistake_names_file_line_and_column() {
     let message = error.to_string();
     eprintln!("{message}");
     assert!(message.contains("broken.ron"), "{message}");
-    assert!(message.contains(&format!("{line}:")), "no line {line}: {message}");
+    assert!(
+        message.contains(&format!("{line}:")),
+        "no line {line}: {message}"
+    );
     assert!(message.contains("viscositty"), "{message}");
 }

@@ -37,16 +37,7 @@ fn despawns_resizes_and_bad_input_are_handled() {
         ..Args::default()
     };
     let mut app = common::app(&args);
-    app.add_systems(
-        Startup,
-        |mut commands: Commands,
-         assets: Res<AssetServer>,
-         mut images: ResMut<Assets<Image>>,
-         args: Res<Args>| {
-            commands.spawn(LevelScene(assets.load("dam_break.ron")));
-            common::spawn_camera(&mut commands, &mut images, &args, Transform::IDENTITY);
-        },
-    );
+    app.add_systems(Startup, common::dam_break_scene);
     let mut app = ready(app);
     frames(&mut app, 20);
     let s = stats(&app);

@@ -28,7 +28,7 @@ pub use world::{BodyWorld, advance_bodies};
 
 /// Thickness of the rapier walls around the container (m): thick enough
 /// that no body crosses one in a frame.
-const WALL: f32 = 1.0;
+pub const WALL: f32 = 1.0;
 /// The longest rapier step (s): a frame is cut into steps this short, so
 /// a ball thrown at the floor at 5 m/s sinks into it by about 1 mm before
 /// the contact holds it (at one 1/60 s step: 6 mm).
@@ -84,6 +84,21 @@ struct AddedMass {
     /// The momentum it has held back so far, less the lag term's impulses
     /// (N s).
     withheld: Vec3,
+}
+
+/// The container as the bodies meet it: six slabs [`WALL`] thick just
+/// outside its faces, as (centre, half sizes).
+pub fn container_walls(container: onde_sph::Aabb) -> [(Vec3, Vec3); 6] {
+    let (lo, hi) = (container.min, container.max);
+    let (center, half) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
+    std::array::from_fn(|i| {
+        let (axis, side) = (i / 2, if i % 2 == 0 { -1.0 } else { 1.0 });
+        let mut h = half + Vec3::splat(WALL);
+        h[axis] = 0.5 * WALL;
+        let mut c = center;
+        c[axis] += side * (half[axis] + 0.5 * WALL);
+        (c, h)
+    })
 }
 
 /// A rapier collider for an entity's shape, if it has one.
@@ -145,22 +160,13 @@ impl Bodies {
                 kinematic.push((EntityId(i), handle));
             }
         }
-        // the container: six thick slabs just outside its faces
-        let (lo, hi) = (scene.container.min, scene.container.max);
-        let (center, half) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
-        for axis in 0..3 {
-            for side in [-1.0f32, 1.0] {
-                let mut h = half + Vec3::splat(WALL);
-                h[axis] = 0.5 * WALL;
-                let mut c = center;
-                c[axis] += side * (half[axis] + 0.5 * WALL);
-                colliders.insert(
-                    ColliderBuilder::cuboid(h.x, h.y, h.z)
-                        .translation(v(c))
-                        .friction(0.6)
-                        .build(),
-                );
-            }
+        for (c, h) in container_walls(scene.container) {
+            colliders.insert(
+                ColliderBuilder::cuboid(h.x, h.y, h.z)
+                    .translation(v(c))
+                    .friction(0.6)
+                    .build(),
+            );
         }
         let held = vec![HeldForce::default(); dynamic.len()];
         let owed = vec![Vec3::ZERO; dynamic.len()];
