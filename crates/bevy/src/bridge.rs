@@ -45,19 +45,29 @@ pub fn receive_stats(bridge: Res<Bridge>, mut stats: ResMut<FluidStats>) {
     }
 }
 
-/// [`crate::FluidPace::RealTime`]: Bevy's virtual clock slowed to the pace
-/// the fluid holds (eased, so the speed does not flicker frame to frame),
-/// and back to full speed where it keeps up.
-pub fn follow_pace(bridge: Res<Bridge>, pace: Res<FluidPace>, mut time: ResMut<Time<Virtual>>) {
+/// [`crate::FluidPace::RealTime`]: Bevy's virtual clock slowed at once to
+/// the pace the fluid holds, and eased back up to full speed where it
+/// keeps up or when the fluid is gone.
+pub fn follow_pace(
+    bridge: Res<Bridge>,
+    pace: Res<FluidPace>,
+    mut time: ResMut<Time<Virtual>>,
+    mut target: Local<Option<f32>>,
+) {
     if *pace != FluidPace::RealTime {
         return;
     }
-    let Some(target) = bridge.lock().pace.take() else {
-        return;
-    };
+    if let Some(t) = bridge.lock().pace.take() {
+        *target = Some(t);
+    }
+    let Some(t) = *target else { return };
     let now = time.relative_speed();
-    let eased = now + 0.25 * (target - now);
-    if (eased - now).abs() > 1e-3 {
-        time.set_relative_speed(eased);
+    if t < now || (t - now).abs() < 1e-3 {
+        // down at once (the clock must not run ahead of the water); there:
+        // leave the clock alone until the fluid asks again
+        time.set_relative_speed(t);
+        *target = None;
+    } else {
+        time.set_relative_speed(now + 0.25 * (t - now));
     }
 }

@@ -39,6 +39,9 @@ pub struct FluidRender {
     capacity: f32,
     /// Whether the last frame was stepped (its read-backs are to start).
     fresh: bool,
+    /// Whether a fluid ran: when it goes, the virtual clock is given back
+    /// its full speed.
+    was_running: bool,
 }
 
 impl FluidRender {
@@ -55,6 +58,7 @@ impl FluidRender {
             record_ms: 0.0,
             capacity: 0.0,
             fresh: false,
+            was_running: false,
         }
     }
 
@@ -225,7 +229,7 @@ pub fn step_fluid(
     state.stepped = Some(report);
     state.fresh = true;
     // the most the fluid could have simulated this frame at its budget
-    state.capacity = plan.dt * state.budget.0 as f32;
+    state.capacity = (plan.dt * state.budget.0 as f32).min(MAX_FRAME_DT);
     state.probe.record(
         device.wgpu_device(),
         &mut encoder,
@@ -253,8 +257,12 @@ pub fn after_submit(
         };
         shared.body_forces.clear();
         shared.rest_density = 0.0;
+        if std::mem::take(&mut state.was_running) {
+            shared.pace = Some(1.0);
+        }
         return;
     };
+    state.was_running = true;
     shared.gravity = Vec3::from_array(fluid.params().gravity.to_array());
     shared.rest_density = fluid.params().rest_density;
     if let Some(report) = state.stepped.filter(|_| std::mem::take(&mut state.fresh)) {

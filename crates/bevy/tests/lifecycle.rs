@@ -114,3 +114,44 @@ fn despawns_resizes_and_bad_input_are_handled() {
     let s = stats(&app);
     assert!(!s.running && s.error.is_none(), "{s:?}");
 }
+
+/// `FluidPace::RealTime` on the real clock: Bevy's virtual time follows
+/// what the fluid simulates (however fast the machine), and gets its full
+/// speed back once the fluid is gone.
+#[test]
+fn the_virtual_clock_keeps_the_fluids_pace() {
+    let mut app = common::app(&Args {
+        frames: Some(u32::MAX),
+        width: 160,
+        height: 90,
+        ..Args::default()
+    });
+    app.insert_resource(FluidPace::RealTime)
+        .insert_resource(bevy::time::TimeUpdateStrategy::Automatic)
+        .add_systems(Startup, common::dam_break_scene);
+    let mut app = ready(app);
+    let virtual_time = |app: &App| app.world().resource::<Time<Virtual>>().elapsed_secs_f64();
+    while stats(&app).time == 0.0 {
+        frame(&mut app);
+    }
+    let (v0, f0) = (virtual_time(&app), stats(&app).time);
+    frames(&mut app, 40);
+    let (v1, f1) = (virtual_time(&app), stats(&app).time);
+    let speed = app.world().resource::<Time<Virtual>>().relative_speed();
+    eprintln!(
+        "virtual clock {:.3} s, fluid {:.3} s over 40 frames; speed {speed:.3}",
+        v1 - v0,
+        f1 - f0
+    );
+    // the fluid runs a frame behind the clock, and eases in
+    let (dv, df) = (v1 - v0, f1 - f0);
+    assert!(
+        df > 0.0 && (dv - df).abs() <= 0.25 * dv + 0.05,
+        "clock {dv} s, fluid {df} s"
+    );
+    let root = find::<FluidVolume>(&mut app)[0];
+    app.world_mut().entity_mut(root).despawn();
+    frames(&mut app, 40);
+    let speed = app.world().resource::<Time<Virtual>>().relative_speed();
+    assert!((speed - 1.0).abs() < 1e-3, "the clock stayed at {speed}");
+}
