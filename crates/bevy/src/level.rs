@@ -177,7 +177,6 @@ pub fn spawn_levels(
                 let material = materials.add(StandardMaterial {
                     base_color: Color::linear_rgb(r, g, b),
                     perceptual_roughness: 0.8,
-                    unlit: std::env::var("ONDE_UNLIT").is_ok(),
                     ..default()
                 });
                 let mut child = parent.spawn((

@@ -22,6 +22,8 @@ pub struct Args {
     pub exit_after: Option<u32>,
     /// The scene without its fluid (to time Bevy's own frame).
     pub no_fluid: bool,
+    /// Unlit materials (to time Bevy's frame without its PBR shading).
+    pub unlit: bool,
 }
 
 impl Default for Args {
@@ -36,12 +38,13 @@ impl Default for Args {
             look: WaterLook::Water,
             exit_after: None,
             no_fluid: false,
+            unlit: false,
         }
     }
 }
 
 const USAGE: &str = "options: --frames N --screenshot out.png --width W --height H --hdr --msaa 1|4 --spheres \
-     --hidden --no-fluid --exit-after N";
+     --hidden --no-fluid --unlit --exit-after N";
 
 impl Args {
     /// From the process's arguments; a mistake names the option.
@@ -89,6 +92,7 @@ impl Args {
                 "--spheres" => a.look = WaterLook::Spheres,
                 "--hidden" => a.look = WaterLook::Hidden,
                 "--no-fluid" => a.no_fluid = true,
+                "--unlit" => a.unlit = true,
                 "--help" | "-h" => return Err(USAGE.into()),
                 other => return Err(format!("unknown option `{other}`; {USAGE}")),
             }

@@ -84,6 +84,9 @@ pub fn app(args: &Args) -> App {
     if args.no_fluid {
         app.add_systems(PostUpdate, strip_fluid);
     }
+    if args.unlit {
+        app.add_systems(PostUpdate, unlit);
+    }
     app
 }
 
@@ -164,6 +167,18 @@ pub fn spawn_light(commands: &mut Commands) {
 fn strip_fluid(mut commands: Commands, volumes: Query<Entity, With<FluidVolume>>) {
     for e in &volumes {
         commands.entity(e).remove::<FluidVolume>();
+    }
+}
+
+/// `--unlit`: every new material drawn without lighting.
+fn unlit(
+    added: Query<&MeshMaterial3d<StandardMaterial>, Added<MeshMaterial3d<StandardMaterial>>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+) {
+    for handle in &added {
+        if let Some(mut m) = materials.get_mut(&handle.0) {
+            m.unlit = true;
+        }
     }
 }
 
