@@ -80,3 +80,47 @@ fn a_level_with_a_mistake_names_file_line_and_column() {
     );
     assert!(message.contains("viscositty"), "{message}");
 }
+
+/// A level that changes (a hot reload replaces the asset) spawns its scene
+/// again: the old entities go, the new ones stand where the new level says.
+#[test]
+fn a_changed_level_respawns_its_scene() {
+    use onde_bevy::level::{LevelEntity, LevelScene, spawn_levels};
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../engine/levels");
+    let mut app = app(std::path::Path::new(dir));
+    app.init_asset::<Mesh>()
+        .init_asset::<StandardMaterial>()
+        .add_systems(Update, spawn_levels);
+    let (handle, state) = load(&mut app, "dam_break.ron");
+    assert!(matches!(state, LoadState::Loaded), "{state:?}");
+    app.world_mut().spawn(LevelScene(handle.clone()));
+    app.update();
+    app.update();
+    let find = |app: &mut App, name: &str| {
+        let mut q = app.world_mut().query::<(&LevelEntity, &Transform)>();
+        q.iter(app.world())
+            .filter(|(e, _)| e.0 == name)
+            .map(|(_, t)| t.translation)
+            .collect::<Vec<_>>()
+    };
+    let before = find(&mut app, "obstacle");
+    assert_eq!(before.len(), 1, "{before:?}");
+    {
+        let mut levels = app.world_mut().resource_mut::<Assets<OndeLevel>>();
+        let level = &mut levels.get_mut(&handle).unwrap().0;
+        let obstacle = level
+            .entities
+            .iter_mut()
+            .find(|e| e.name == "obstacle")
+            .unwrap();
+        obstacle.position.x += 0.1;
+    }
+    app.update();
+    app.update();
+    let after = find(&mut app, "obstacle");
+    assert_eq!(after.len(), 1, "the old scene stayed: {after:?}");
+    assert!(
+        (after[0].x - before[0].x - 0.1).abs() < 1e-6,
+        "{before:?} -> {after:?}"
+    );
+}
