@@ -46,15 +46,7 @@ fn sim_picks_the_backend_and_refuses_unknown_ones() {
         "{err}"
     );
     let tmp = std::env::temp_dir();
-    let args = [
-        "--headless",
-        "--level",
-        "pool",
-        "--particles",
-        "1000",
-        "--frames",
-        "2",
-    ];
+    let args = common::small_run(&[]);
     let out = common::run_in(&tmp, &args, &[("ONDE_SIM", "fast")]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
@@ -66,7 +58,7 @@ fn sim_picks_the_backend_and_refuses_unknown_ones() {
         ("cpu", "simulated on the CPU"),
         ("gpu", "simulated on the GPU"),
     ] {
-        let with: Vec<&str> = args.iter().copied().chain(["--sim", sim]).collect();
+        let with = common::small_run(&["--sim", sim]);
         let out = common::run_in(&tmp, &with, &[("ONDE_SIM", "fast")]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(0), "{err}");

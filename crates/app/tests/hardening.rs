@@ -7,22 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{onde, run_in};
-
-/// A headless run of a small pool: enough to write stats.
-fn small_run<'a>(extra: &[&'a str]) -> Vec<&'a str> {
-    let mut args = vec![
-        "--headless",
-        "--level",
-        "pool",
-        "--particles",
-        "1000",
-        "--frames",
-        "2",
-    ];
-    args.extend_from_slice(extra);
-    args
-}
+use common::{onde, run_in, small_run};
 
 fn leftovers(dir: &Path) -> Vec<PathBuf> {
     std::fs::read_dir(dir)

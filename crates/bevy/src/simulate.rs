@@ -7,11 +7,11 @@ use std::time::Instant;
 
 use bevy::prelude::*;
 use bevy::render::renderer::{PendingCommandBuffers, RenderDevice, RenderQueue};
-use onde_sph::setup::{fill_box, remove_inside};
 use onde_sph::{Collider, Fluid, FluidError, FoamSettings, Sim, StepReport};
 
 use crate::bridge::Bridge;
 use onde_engine::fluid::budget::{MAX_FRAME_DT, SubstepBudget, substep_ms};
+use onde_engine::fluid::{fill_blocks, relaxed_fluid};
 
 use crate::components::{FluidPace, FluidStats, FluidVolume};
 use crate::extract::ExtractedFluid;
@@ -79,8 +79,8 @@ impl FluidRender {
 }
 
 /// A fluid for `volume`: its blocks filled at the rest spacing, less what
-/// lies in the colliders, the colliders set, the lattice relaxed: what
-/// Onde's `build_fluid` does for a level.
+/// lies in the colliders, the colliders set, the lattice relaxed (unless
+/// the volume says not to): the engine's own `build_fluid` pieces.
 pub fn build(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -88,18 +88,14 @@ pub fn build(
     colliders: &[Collider],
     sim: Sim,
 ) -> Result<Fluid, FluidError> {
-    let spacing = volume.params.particle_spacing;
-    let mut particles: Vec<_> = volume
-        .blocks
-        .iter()
-        .flat_map(|b| fill_box(*b, spacing))
-        .collect();
-    remove_inside(&mut particles, colliders, 0.5 * spacing);
-    let mut fluid = Fluid::with_sim(device, queue, volume.params, &particles, sim)?;
-    fluid.set_colliders(colliders)?;
-    if volume.relax {
-        fluid.relax();
-    }
+    let particles = fill_blocks(&volume.blocks, volume.params.particle_spacing, colliders);
+    let mut fluid = if volume.relax {
+        relaxed_fluid(device, queue, volume.params, &particles, colliders, sim)?
+    } else {
+        let mut fluid = Fluid::with_sim(device, queue, volume.params, &particles, sim)?;
+        fluid.set_colliders(colliders)?;
+        fluid
+    };
     if volume.foam {
         fluid.set_foam(Some(FoamSettings::default()))?;
     }

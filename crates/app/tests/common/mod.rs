@@ -26,3 +26,18 @@ pub fn onde(args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// A headless run of a small pool: enough to write stats.
+pub fn small_run<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
+        "--headless",
+        "--level",
+        "pool",
+        "--particles",
+        "1000",
+        "--frames",
+        "2",
+    ];
+    args.extend_from_slice(extra);
+    args
+}

@@ -2,7 +2,7 @@
 //! nobody starting inside a collider.
 
 use onde_sph::setup::{remove_inside, spacing_for_count};
-use onde_sph::{Fluid, FluidError, FluidParams, Particle, Sim};
+use onde_sph::{Aabb, Collider, Fluid, FluidError, FluidParams, Particle, Sim};
 
 use crate::level::Level;
 use crate::scene::Scene;
@@ -28,15 +28,7 @@ pub fn level_fluid(
 ) -> (FluidParams, Vec<Particle>) {
     let mut params = level.fluid_params();
     let colliders = scene.colliders();
-    let fill = |spacing: f32| {
-        let mut particles: Vec<Particle> = level
-            .fluid_blocks
-            .iter()
-            .flat_map(|b| onde_sph::setup::fill_box(*b, spacing))
-            .collect();
-        remove_inside(&mut particles, &colliders, 0.5 * spacing);
-        particles
-    };
+    let fill = |spacing: f32| fill_blocks(&level.fluid_blocks, spacing, &colliders);
     let Some(n) = size.particles else {
         return (params, fill(params.particle_spacing));
     };
@@ -69,6 +61,35 @@ pub fn level_fluid(
     (params, best.1)
 }
 
+/// `blocks` filled on a lattice of `spacing`, at rest, less the particles
+/// within half a spacing of the inside of a collider.
+pub fn fill_blocks(blocks: &[Aabb], spacing: f32, colliders: &[Collider]) -> Vec<Particle> {
+    let mut particles: Vec<Particle> = blocks
+        .iter()
+        .flat_map(|b| onde_sph::setup::fill_box(*b, spacing))
+        .collect();
+    remove_inside(&mut particles, colliders, 0.5 * spacing);
+    particles
+}
+
+/// A fluid of `particles` on `device` with its colliders set, relaxed to
+/// ρ0 ([`Fluid::relax`]) so the first frame starts from rest, not with a
+/// jolt from the lattice's walls: what [`build_fluid`] makes of a level,
+/// and onde-bevy of a `FluidVolume`.
+pub fn relaxed_fluid(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    params: FluidParams,
+    particles: &[Particle],
+    colliders: &[Collider],
+    sim: Sim,
+) -> Result<Fluid, FluidError> {
+    let mut fluid = Fluid::with_sim(device, queue, params, particles, sim)?;
+    fluid.set_colliders(colliders)?;
+    fluid.relax();
+    Ok(fluid)
+}
+
 /// A fluid for the level on `device`, colliders set, its starting
 /// lattice relaxed to ρ0 ([`Fluid::relax`]) so the first frame starts from
 /// rest, not with a jolt from the lattice's walls.
@@ -80,8 +101,12 @@ pub fn build_fluid(
     size: FluidOptions,
 ) -> Result<Fluid, FluidError> {
     let (params, particles) = level_fluid(level, scene, size);
-    let mut fluid = Fluid::with_sim(device, queue, params, &particles, size.sim)?;
-    fluid.set_colliders(&scene.colliders())?;
-    fluid.relax();
-    Ok(fluid)
+    relaxed_fluid(
+        device,
+        queue,
+        params,
+        &particles,
+        &scene.colliders(),
+        size.sim,
+    )
 }

@@ -12,7 +12,7 @@ mod panel;
 pub mod spheres;
 
 pub use budget::{SubstepBudget, substep_ms};
-pub use build::{FluidOptions, build_fluid, level_fluid};
+pub use build::{FluidOptions, build_fluid, fill_blocks, level_fluid, relaxed_fluid};
 pub use color::ColorMode;
 pub use controls::{Controls, FrameTimes};
 pub use hook::{SphHook, pointer_force};
