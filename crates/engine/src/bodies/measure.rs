@@ -1,5 +1,5 @@
 //! How far a floating box is under water, as the Archimedes tests measure
-//! it (Onde's `tests/bodies_archimedes.rs`, onde-bevy's `tests/floating.rs`).
+//! it (Onde's `tests/bodies_archimedes.rs`, onde-bevy's `tests/plugin/floating.rs`).
 
 use glam::{Quat, Vec3};
 

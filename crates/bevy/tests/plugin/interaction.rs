@@ -2,8 +2,7 @@
 //! moved through still water carries it along, and the `FluidPointer`
 //! pushes it away from its ray and pulls it in.
 
-#[path = "../examples/common/mod.rs"]
-mod common;
+use crate::common;
 
 use bevy::prelude::*;
 use common::{Args, frame, ready};

@@ -3,8 +3,7 @@
 //! over the first second, against `onde_engine::fluid::build_fluid` stepped
 //! by hand on its own device.
 
-#[path = "../examples/common/mod.rs"]
-mod common;
+use crate::common;
 
 use bevy::prelude::*;
 use common::{Args, frame, ready};

@@ -3,8 +3,7 @@
 //! No panic, no wgpu validation error (Bevy quits on one: `frame` fails),
 //! a refused change named and the running fluid unchanged.
 
-#[path = "../examples/common/mod.rs"]
-mod common;
+use crate::common;
 
 use bevy::camera::RenderTarget;
 use bevy::prelude::*;

@@ -4,8 +4,7 @@
 //! from the particles' volume and what the plank displaces, the plank's
 //! share below it, over the sixth second after it is let go.
 
-#[path = "../examples/common/mod.rs"]
-mod common;
+use crate::common;
 
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::RigidBody;

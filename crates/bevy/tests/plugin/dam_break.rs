@@ -2,8 +2,7 @@
 //! (against the same view with the water hidden) and nowhere else, with
 //! and without HDR and MSAA, and the column falls.
 
-#[path = "../examples/common/mod.rs"]
-mod common;
+use crate::common;
 
 use bevy::prelude::*;
 use common::{Args, FlyCamera, frame, ready, screenshot};
