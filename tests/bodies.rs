@@ -16,7 +16,8 @@ fn v3(a: [f32; 4]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
 }
 
-/// A tank with a box and a sphere, both dynamic, pushed into moving water.
+/// A tank with a box and a sphere, both dynamic, pushed into moving water;
+/// `solver` is the fluid section's solver and anything after it.
 fn coupled_tank(solver: &str) -> Level {
     level(&format!(
         "(name: \"twin\", container: (min: (0.0, 0.0, 0.0), max: (0.5, 0.5, 0.3)),
@@ -34,11 +35,16 @@ fn coupled_tank(solver: &str) -> Level {
 
 /// `sph::body_forces` + `sph::body_sum` against the twin, for one sub-step
 /// of each solver, from the GPU's own arrays of that sub-step: each body's
-/// impulse and angular impulse within 1e-3 of its size.
+/// impulse and angular impulse within 1e-3 of its size; with surface
+/// tension and adhesion, the bodies also take back their pull on the water.
 #[test]
 fn body_impulses_match_the_cpu_twin() {
     let _serial = serial();
-    for solver in ["Dfsph", "Wcsph"] {
+    for solver in [
+        "Dfsph",
+        "Wcsph",
+        "Dfsph, surface_tension: 0.5, adhesion: 0.8",
+    ] {
         let level = coupled_tank(solver);
         let (mut fluid, mut world) = start_on(&level, Sim::Gpu);
         // the bodies move and spin, so their velocity enters the walls' terms

@@ -34,6 +34,34 @@ fn one_substep_matches_cpu_twin_pass_by_pass() {
     assert_substep_matches_twin(params, &particles, &[]);
 }
 
+/// Surface tension and adhesion on (σ ten times water's, adhesion 0.8), the
+/// walls and a collider pulling: the normals, cohesion, curvature and
+/// adhesion reach the density solve through the accelerations, which the
+/// comparison checks with everything after them.
+#[test]
+fn surface_tension_and_adhesion_match_cpu_twin_pass_by_pass() {
+    let _serial = serial();
+    let (mut params, mut particles) = dam_break(3000);
+    params.surface_tension = 0.728;
+    params.adhesion = 0.8;
+    jitter(
+        &mut particles,
+        &mut Rng(9),
+        0.2 * params.particle_spacing,
+        0.5,
+    );
+    let post = Collider::fixed(
+        ColliderShape::Box {
+            half_extents: Vec3::new(0.05, 0.5, 0.05),
+        },
+        Vec3::new(0.88, 0.5, 0.4),
+        glam::Quat::from_rotation_y(0.3),
+    );
+    let twin = CpuFluid::new(params, &particles).unwrap();
+    assert!(twin.derived().cohesion > 0.0 && twin.derived().adhesion > 0.0);
+    assert_substep_matches_twin(params, &particles, &[post]);
+}
+
 /// A body a tenth of a spacing above a sparse layer of water on the floor,
 /// beside a block of water, sinking: the particles in the gap are squeezed
 /// between two solids facing each other and, with no neighbour within

@@ -20,6 +20,10 @@ pub(crate) struct DfsphPipelines {
     pub check: [wgpu::ComputePipeline; 2],
     pub pressure_solve: [wgpu::ComputePipeline; 2],
     pub viscosity: wgpu::ComputePipeline,
+    /// Surface tension: the normals, then the forces (recorded only where
+    /// it or adhesion is on).
+    pub normals: wgpu::ComputePipeline,
+    pub surface_tension: wgpu::ComputePipeline,
     pub integrate: wgpu::ComputePipeline,
 }
 
@@ -53,6 +57,8 @@ impl DfsphPipelines {
             check: per_solve(Writes::Nothing, true, &shaders::DF_SOLVER_CHECK),
             pressure_solve: per_solve(Writes::Velocity, false, &shaders::DF_PRESSURE_SOLVE),
             viscosity: plain(Writes::Nothing, &shaders::DF_VISCOSITY),
+            normals: plain(Writes::Normal, &shaders::DF_NORMALS),
+            surface_tension: plain(Writes::Nothing, &shaders::DF_SURFACE_TENSION),
             integrate: plain(Writes::Nothing, &shaders::DF_INTEGRATE),
         }
     }

@@ -64,7 +64,11 @@ pub struct SimParams {
     pub num_bodies: u32,
     /// DFSPH: [`DerivedParams::alpha_denom_floor`].
     pub alpha_denom_floor: f32,
-    pub _pad: [u32; 3],
+    /// Akinci's γ ([`DerivedParams::cohesion`]), 0: no surface tension.
+    pub cohesion: f32,
+    /// Akinci's β ([`DerivedParams::adhesion`]), 0: no adhesion.
+    pub adhesion: f32,
+    pub _pad: u32,
 }
 
 impl SimParams {
@@ -116,7 +120,9 @@ impl SimParams {
             wall_union: (p.solver == crate::Solver::Dfsph) as u32,
             num_bodies,
             alpha_denom_floor: d.alpha_denom_floor,
-            _pad: [0; 3],
+            cohesion: d.cohesion,
+            adhesion: d.adhesion,
+            _pad: 0,
         }
     }
 }

@@ -108,6 +108,17 @@ pub struct FluidParams {
     /// Upper bound on sub-steps per `step`; beyond it the fluid slows down
     /// (simulated time lags wall time) instead of taking unsafe steps.
     pub max_substeps: u32,
+    /// Surface tension σ (N/m; water at 20 °C: 0.0728): Akinci et al.
+    /// 2013's cohesion and curvature forces, scaled so that a drop's
+    /// Laplace pressure is 2σ/R at any spacing (docs/physics.md, Surface
+    /// tension). 0 turns it off. DFSPH only.
+    pub surface_tension: f32,
+    /// How much the water sticks to the container, the colliders and the
+    /// bodies, 0..=1: the work of adhesion as a share of the water's own
+    /// work of cohesion 2σ (Young–Dupré: cos θ = 2·adhesion − 1 ideally;
+    /// the measured contact angles are in docs/physics.md). Needs
+    /// `surface_tension` > 0; 0 turns it off.
+    pub adhesion: f32,
 }
 
 impl Default for FluidParams {
@@ -129,6 +140,8 @@ impl Default for FluidParams {
             min_iterations: 2,
             max_iterations: 100,
             max_substeps: 16,
+            surface_tension: 0.0,
+            adhesion: 0.0,
         }
     }
 }
@@ -171,6 +184,10 @@ pub struct DerivedParams {
     /// its pressure to 2.4 MPa and throw a crate landing on the floor out of
     /// the water at 39 m/s.
     pub alpha_denom_floor: f32,
+    /// Akinci et al. 2013's γ for `surface_tension` (N m³/kg²), 0: off.
+    pub cohesion: f32,
+    /// Akinci et al. 2013's β for `adhesion` against plane walls (m⁴/(kg s²)), 0: off.
+    pub adhesion: f32,
 }
 
 impl DerivedParams {
@@ -306,6 +323,33 @@ impl FluidParams {
                 allowed: "1 ..= 64",
             });
         }
+        let bound =
+            max_surface_tension(self.rest_density, self.particle_spacing, self.max_substeps);
+        if !(self.surface_tension.is_finite() && (0.0..=bound).contains(&self.surface_tension)) {
+            return Err(FluidError::InvalidParameter {
+                name: "surface_tension",
+                value: format!(
+                    "{} N/m (the bound at this spacing and max_substeps: {bound:.4} N/m)",
+                    self.surface_tension
+                ),
+                allowed: "0 ..= ρ0 s³ / (2π (1/60 s / max_substeps)²) N/m: above it the capillary waves' time step is shorter than a 60 Hz frame's sub-steps allow (docs/physics.md, Surface tension)",
+            });
+        }
+        if self.surface_tension > 0.0 && self.solver != Solver::Dfsph {
+            return Err(FluidError::InvalidParameter {
+                name: "surface_tension",
+                value: self.surface_tension.to_string(),
+                allowed: "0 with solver Wcsph (surface tension runs in the DFSPH solver)",
+            });
+        }
+        check_range("adhesion", self.adhesion, 0.0, 1.0, "0 ..= 1")?;
+        if self.adhesion > 0.0 && self.surface_tension == 0.0 {
+            return Err(FluidError::InvalidParameter {
+                name: "adhesion",
+                value: self.adhesion.to_string(),
+                allowed: "0 while surface_tension is 0 (adhesion is a share of the water's cohesion)",
+            });
+        }
         let cells = grid_dims(&c, cell_side(h)).as_u64vec3();
         let total = cells.x * cells.y * cells.z;
         if total > MAX_CELLS {
@@ -338,6 +382,9 @@ impl FluidParams {
         if self.viscosity > 0.0 {
             max_dt = max_dt.min(0.125 * h * h * self.rest_density / self.viscosity);
         }
+        if self.surface_tension > 0.0 {
+            max_dt = max_dt.min(capillary_dt(self.rest_density, s, self.surface_tension));
+        }
         Ok(DerivedParams {
             h,
             mass,
@@ -351,8 +398,56 @@ impl FluidParams {
             cell_size: cell_side(h),
             grid_dims: grid_dims(&self.container, cell_side(h)),
             alpha_denom_floor: 0.5 * mass * mass * kernel::lattice_gradient_sq(s, h),
+            cohesion: cohesion_coefficient(self.surface_tension, self.rest_density, h),
+            adhesion: adhesion_coefficient(
+                self.adhesion,
+                self.surface_tension,
+                self.rest_density,
+                h,
+            ),
         })
     }
+}
+
+/// Measured share of the continuum's surface tension the particles' forces
+/// give (docs/physics.md, Surface tension): the cohesion coefficient is
+/// divided by it so the drop's Laplace pressure reads 2σ/R.
+pub const SURFACE_TENSION_CALIBRATION: f64 = 2.2;
+
+/// Akinci's γ for σ (N/m): the continuum's σ = 4 ρ0² γ H² I (H = 2h the
+/// cohesion's support, I = [`kernel::cohesion_moment`]), over the
+/// measured calibration.
+fn cohesion_coefficient(sigma: f32, rho0: f32, h: f32) -> f32 {
+    if sigma <= 0.0 {
+        return 0.0;
+    }
+    let reach = 2.0 * h as f64;
+    let per_gamma = 4.0 * (rho0 as f64).powi(2) * reach * reach * kernel::cohesion_moment();
+    (sigma as f64 / (per_gamma * SURFACE_TENSION_CALIBRATION)) as f32
+}
+
+/// Akinci's β for a wall whose work of adhesion is `share` × 2σ (the
+/// water's own work of cohesion): W = β ρ0² ∫ d G_A(d) dd.
+fn adhesion_coefficient(share: f32, sigma: f32, rho0: f32, h: f32) -> f32 {
+    if share <= 0.0 || sigma <= 0.0 {
+        return 0.0;
+    }
+    let moment = kernel::adhesion_moment(2.0 * h);
+    let work = 2.0 * share as f64 * sigma as f64 / SURFACE_TENSION_CALIBRATION;
+    (work / ((rho0 as f64).powi(2) * moment)) as f32
+}
+
+/// The capillary time-step bound (Brackbill et al. 1992): the shortest
+/// capillary wave the spacing `s` resolves has period ~ √(ρ s³ / (2π σ)).
+pub fn capillary_dt(rho0: f32, s: f32, sigma: f32) -> f32 {
+    (rho0 * s * s * s / (2.0 * std::f32::consts::PI * sigma)).sqrt()
+}
+
+/// The largest σ whose capillary bound still fits a 60 Hz frame in
+/// `max_substeps` sub-steps.
+pub fn max_surface_tension(rho0: f32, s: f32, max_substeps: u32) -> f32 {
+    let dt = 1.0 / 60.0 / max_substeps.max(1) as f32;
+    rho0 * s * s * s / (2.0 * std::f32::consts::PI * dt * dt)
 }
 
 /// The grid's cell side for smoothing length `h`: the support 2h over

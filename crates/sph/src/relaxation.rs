@@ -49,6 +49,8 @@ pub(crate) fn relax_setup(
     let calm = FluidParams {
         gravity: Vec3::ZERO,
         viscosity: 0.0,
+        surface_tension: 0.0,
+        adhesion: 0.0,
         ..*params
     };
     let still: Vec<GpuCollider> = colliders

@@ -61,6 +61,12 @@ pub const DF_PRESSURE_SOLVE: Kernel = kernel!(
     DFSPH_COMMON
 );
 pub const DF_VISCOSITY: Kernel = kernel!("dfsph::viscosity", "dfsph/viscosity.wgsl", DFSPH_COMMON);
+pub const DF_NORMALS: Kernel = kernel!("dfsph::normals", "dfsph/normals.wgsl", DFSPH_COMMON);
+pub const DF_SURFACE_TENSION: Kernel = kernel!(
+    "dfsph::surface_tension",
+    "dfsph/surface_tension.wgsl",
+    DFSPH_COMMON
+);
 pub const DF_INTEGRATE: Kernel = kernel!("dfsph::integrate", "dfsph/integrate.wgsl", DFSPH_COMMON);
 pub const BODY_FORCES: Kernel = kernel!("sph::body_forces", "sph/body_forces.wgsl", SPH_COMMON);
 pub const BODY_SUM: Kernel = kernel!("sph::body_sum", "sph/body_sum.wgsl", SPH_COMMON);
@@ -85,6 +91,8 @@ pub const ALL: &[Kernel] = &[
     DF_SOLVER_CHECK,
     DF_PRESSURE_SOLVE,
     DF_VISCOSITY,
+    DF_NORMALS,
+    DF_SURFACE_TENSION,
     DF_INTEGRATE,
     BODY_FORCES,
     BODY_SUM,

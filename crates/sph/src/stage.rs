@@ -25,6 +25,10 @@ pub enum Stage {
     /// DFSPH: the non-pressure accelerations (viscosity, gravity, pointer,
     /// external forces).
     Viscosity,
+    /// DFSPH: surface tension and adhesion (Akinci et al. 2013): the
+    /// normals, then cohesion, curvature and the walls' pull; not run
+    /// while both are 0.
+    SurfaceTension,
     /// DFSPH: the constant-density solve.
     Pressure,
     /// Time integration and the container and collider constraints.
@@ -45,8 +49,9 @@ impl Stage {
     ];
 
     /// A DFSPH sub-step: the grid as WCSPH's, then neighbour lists, density
-    /// and α, the divergence solve, viscosity, the density solve, integrate.
-    pub const DFSPH: [Stage; 10] = [
+    /// and α, the divergence solve, viscosity, surface tension, the density
+    /// solve, integrate.
+    pub const DFSPH: [Stage; 11] = [
         Stage::Hash,
         Stage::Sort,
         Stage::Ranges,
@@ -55,6 +60,7 @@ impl Stage {
         Stage::Density,
         Stage::Divergence,
         Stage::Viscosity,
+        Stage::SurfaceTension,
         Stage::Pressure,
         Stage::Integrate,
     ];
@@ -71,6 +77,7 @@ impl Stage {
             Stage::Divergence => "divergence",
             Stage::Forces => "forces",
             Stage::Viscosity => "viscosity",
+            Stage::SurfaceTension => "surface_tension",
             Stage::Pressure => "pressure",
             Stage::Integrate => "integrate",
         }
@@ -96,4 +103,4 @@ const fn labels<const N: usize>(stages: [Stage; N]) -> [&'static str; N] {
 /// The labels of [`Stage::WCSPH`], in order.
 pub const STAGES: [&str; 7] = labels(Stage::WCSPH);
 /// The labels of [`Stage::DFSPH`], in order.
-pub const DFSPH_STAGES: [&str; 10] = labels(Stage::DFSPH);
+pub const DFSPH_STAGES: [&str; 11] = labels(Stage::DFSPH);

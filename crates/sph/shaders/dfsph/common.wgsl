@@ -50,6 +50,10 @@ const GATHER_SHIFT: u32 = 13u;
 @group(1) @binding(6) var vel_out: texture_storage_2d<rgba32float, write>;
 @group(1) @binding(7) var kappa_out: texture_storage_2d<r32float, write>;
 @group(1) @binding(8) var warm_out: texture_storage_2d<rgba32float, write>;
+// Akinci's surface normals, from dfsph::normals (only where surface tension
+// or adhesion is on).
+@group(1) @binding(9) var normal_tex: texture_2d<f32>;
+@group(1) @binding(10) var normal_out: texture_storage_2d<rgba32float, write>;
 
 fn texel(e: u32) -> vec2<u32> {
     return vec2<u32>(e & (GATHER_WIDTH - 1u), e >> GATHER_SHIFT);
@@ -83,6 +87,11 @@ fn gather_warm(j: u32, s: u32) -> f32 {
 // Slot j's density this sub-step (sorted_state[j].x).
 fn gather_density(j: u32) -> f32 {
     return textureLoad(warm_tex, texel(j), 0).z;
+}
+
+// Slot j's surface normal this sub-step (dfsph::normals).
+fn gather_normal(j: u32) -> vec3<f32> {
+    return textureLoad(normal_tex, texel(j), 0).xyz;
 }
 
 // Slot i's new velocity, into its buffer slot and the mirror.

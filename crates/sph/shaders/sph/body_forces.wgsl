@@ -1,7 +1,7 @@
 // sph::body_forces — what the fluid gave each dynamic body this sub-step, as
 // the reaction to what the body gave the fluid (Newton's third law, exactly):
-// minus the momentum its wall-pressure term and its hard constraint added to
-// each particle. Row y of workgroups is body y (the first num_bodies
+// minus the momentum its wall-pressure term, its hard constraint and its
+// adhesion added to each particle. Row y of workgroups is body y (the first num_bodies
 // colliders); BODY_GROUPS workgroups stride over the particles and each
 // writes one partial sum, reduced by sph::body_sum.
 //
@@ -74,8 +74,12 @@ fn main(
         }
         let state = sorted_state[i];
         let kappa = state.y / (state.x * state.x);
-        let dv_fluid = -params.dt * kappa * params.rest_density * body_share(b, p)
+        var dv_fluid = -params.dt * kappa * params.rest_density * body_share(b, p)
             + constraint_dv(b, i, p);
+        if steer.adhesion > 0.0 {
+            // the pull the body gave the water (dfsph::surface_tension)
+            dv_fluid += params.dt * collider_adhesion(colliders[b], p);
+        }
         let j = -params.mass * dv_fluid;
         impulse += j;
         angular += cross(p - center, j);

@@ -35,9 +35,9 @@ struct SimParams {
     wall_union: u32,        // 1: walls combine as a union (DFSPH), 0: as a sum (WCSPH)
     num_bodies: u32,        // the first num_bodies colliders are dynamic bodies
     alpha_denom_floor: f32, // DFSPH: the least denominator of alpha (DerivedParams)
+    cohesion: f32,          // Akinci's gamma (DerivedParams::cohesion), 0: no surface tension
+    adhesion: f32,          // Akinci's beta against plane walls, 0: no adhesion
     _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
 }
 
 struct Collider {
@@ -193,6 +193,55 @@ fn kernel_lap(r: f32, h: f32) -> f32 {
         return 2.0 * s * 0.75 * t * t / q;
     }
     return 0.0;
+}
+
+// Akinci et al. 2013's cohesion spline C(r), support `reach` (their h, our
+// 2h): attraction between reach/2 and reach, repulsion below. Twin:
+// kernel::cohesion.
+fn kernel_cohesion(r: f32, reach: f32) -> f32 {
+    if r >= reach || r <= 0.0 {
+        return 0.0;
+    }
+    let r3 = reach * reach * reach;
+    let s = 32.0 / (PI * r3 * r3 * r3);
+    let t = (reach - r) * (reach - r) * (reach - r) * r * r * r;
+    if 2.0 * r > reach {
+        return s * t;
+    }
+    return s * (2.0 * t - r3 * r3 / 64.0);
+}
+
+// Akinci et al. 2013's adhesion spline A(r): attraction between reach/2
+// and reach only. Twin: kernel::adhesion.
+fn kernel_adhesion(r: f32, reach: f32) -> f32 {
+    if r >= reach || 2.0 * r <= reach {
+        return 0.0;
+    }
+    let x = 2.0 * (2.0 * r - reach) * (reach - r) / reach;
+    return 0.007 / pow(reach, 3.25) * sqrt(sqrt(x));
+}
+
+// What a plane wall of rest density pulls a particle at distance d with, per
+// unit beta rho0: pi * integral over [max(d, reach/2), reach] of A(r) (r^2 -
+// d^2) dr, by 8-point Gauss-Legendre (twin: kernel::wall_adhesion).
+const GAUSS_X = array<f32, 4>(0.18343464, 0.5255324, 0.7966665, 0.9602899);
+const GAUSS_W = array<f32, 4>(0.3626838, 0.31370665, 0.22238103, 0.10122854);
+
+fn wall_adhesion_g(d: f32, reach: f32) -> f32 {
+    let lo = max(d, 0.5 * reach);
+    if lo >= reach {
+        return 0.0;
+    }
+    let mid = 0.5 * (reach + lo);
+    let half = 0.5 * (reach - lo);
+    var sum = 0.0;
+    for (var m = 0u; m < 4u; m++) {
+        let r_in = mid - half * GAUSS_X[m];
+        let r_out = mid + half * GAUSS_X[m];
+        sum += GAUSS_W[m] * (kernel_adhesion(r_in, reach) * (r_in * r_in - d * d)
+            + kernel_adhesion(r_out, reach) * (r_out * r_out - d * d));
+    }
+    return PI * half * sum;
 }
 
 // Volume fraction of the kernel that lies beyond a plane at distance d
@@ -509,4 +558,36 @@ fn pointer_accel(p: vec3<f32>) -> vec3<f32> {
     }
     let falloff = 1.0 - dist / params.pointer_radius;
     return params.pointer_strength * falloff * (radial / dist);
+}
+
+// One collider's pull on the water at p, as a plane wall of rest density
+// (Akinci et al. 2013's adhesion; twin: cpu::collider_adhesion).
+fn collider_adhesion(c: Collider, p: vec3<f32>) -> vec3<f32> {
+    let s = collider_surface(c, p);
+    let g = wall_adhesion_g(max(s.dist, 0.0), 2.0 * params.h);
+    return -params.adhesion * params.rest_density * g * s.normal;
+}
+
+// The container's faces' and the colliders' pull on the water at p (twin:
+// cpu::wall_adhesion). Call only where steer.adhesion > 0.
+fn wall_adhesion(p: vec3<f32>) -> vec3<f32> {
+    let reach = 2.0 * params.h;
+    let k = params.adhesion * params.rest_density;
+    let lo = p - params.box_min;
+    let hi = params.box_max - p;
+    var a = vec3<f32>(0.0);
+    for (var axis = 0; axis < 3; axis++) {
+        var n = vec3<f32>(0.0);
+        n[axis] = 1.0;
+        a += k * (wall_adhesion_g(max(hi[axis], 0.0), reach) - wall_adhesion_g(max(lo[axis], 0.0), reach)) * n;
+    }
+    let num_colliders = steer.num_colliders;
+    for (var c = 0u; c < num_colliders; c++) {
+        let col = colliders[c];
+        if collider_far(col, p) {
+            continue;
+        }
+        a += collider_adhesion(col, p);
+    }
+    return a;
 }

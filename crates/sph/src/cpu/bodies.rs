@@ -11,6 +11,7 @@ use glam::Vec3;
 
 use super::grid::v3;
 use super::passes::{constrain_watching, pointer_accel};
+use super::surface::collider_adhesion;
 use super::walls::{collider_surface, wall_density_fraction};
 use crate::BodyImpulse;
 use crate::gpu_types::{GpuCollider, SimParams};
@@ -82,7 +83,8 @@ pub fn body_impulses(
                 let [rho, pressure] = input.state[i];
                 let kappa = pressure / (rho * rho);
                 let dv = -sp.dt * kappa * sp.rest_density * body_share(sp, colliders, b, p)
-                    + constraint_dv(sp, colliders, b, input, i);
+                    + constraint_dv(sp, colliders, b, input, i)
+                    + sp.dt * collider_adhesion(sp, c, p);
                 let j = -sp.mass * dv;
                 out.impulse += j;
                 out.angular_impulse += (p - center).cross(j);

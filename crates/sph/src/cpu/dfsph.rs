@@ -53,7 +53,7 @@ impl Lists {
         self.index[i * self.max + k] as usize
     }
     /// `f(j, ∇W_ij)` for each neighbour j of slot i, in list order.
-    fn each(&self, i: usize, mut f: impl FnMut(usize, Vec3)) {
+    pub(crate) fn each(&self, i: usize, mut f: impl FnMut(usize, Vec3)) {
         let row = i * self.max..i * self.max + self.count(i);
         for (j, g) in self.index[row.clone()].iter().zip(&self.grad[row]) {
             f(*j as usize, *g);
@@ -61,7 +61,7 @@ impl Lists {
     }
 
     /// `f(j, ∇W_ij, r_ij)` for each neighbour j of slot i, in list order.
-    fn each_with_distance(&self, i: usize, mut f: impl FnMut(usize, Vec3, f32)) {
+    pub(crate) fn each_with_distance(&self, i: usize, mut f: impl FnMut(usize, Vec3, f32)) {
         let row = i * self.max..i * self.max + self.count(i);
         let entries = self.index[row.clone()].iter().zip(&self.grad[row.clone()]);
         for ((j, g), r) in entries.zip(&self.dist[row]) {
@@ -208,11 +208,11 @@ impl<'a> Pass<'a> {
         }
     }
 
-    fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.pos.len()
     }
 
-    fn at(&self, i: usize) -> Vec3 {
+    pub(crate) fn at(&self, i: usize) -> Vec3 {
         self.pos[i].truncate()
     }
 

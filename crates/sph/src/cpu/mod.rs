@@ -213,6 +213,7 @@ mod bodies;
 mod frame;
 mod substep;
 internal! { mod dfsph; }
+internal! { mod surface; }
 internal! { mod foam; }
 #[cfg_attr(not(feature = "internals"), allow(dead_code))]
 mod grid;

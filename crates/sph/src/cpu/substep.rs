@@ -40,7 +40,7 @@ impl Clock {
 impl CpuFluid {
     /// The DFSPH sub-step in the GPU's order: hash → sort → ranges →
     /// reorder → neighbours → density (ρ, α) → divergence solve → viscosity
-    /// → density solve → integrate.
+    /// → surface tension (where σ > 0) → density solve → integrate.
     pub fn dfsph_substep(&mut self, sp: &SimParams, colliders: &[GpuCollider]) {
         let order_of = &Stage::DFSPH;
         let mut clock = Clock::new(order_of.len());
@@ -71,8 +71,13 @@ impl CpuFluid {
         clock.lap(order_of, Stage::Density);
         let (kappa_div, div) = pass.solve(0, &mut vel, &[], &state, &alpha, &warm);
         clock.lap(order_of, Stage::Divergence);
-        let accel = pass.viscosity(&vel, &state, &ext);
+        let mut accel = pass.viscosity(&vel, &state, &ext);
         clock.lap(order_of, Stage::Viscosity);
+        if sp.cohesion > 0.0 || sp.adhesion > 0.0 {
+            let normals = pass.normals(&state);
+            pass.surface_tension(&state, &normals, &mut accel);
+        }
+        clock.lap(order_of, Stage::SurfaceTension);
         let (kappa_dens, dens) = pass.solve(1, &mut vel, &accel, &state, &alpha, &warm);
         clock.lap(order_of, Stage::Pressure);
         // the constraints in parallel, then each slot back to its particle

@@ -83,8 +83,8 @@ impl Fluid {
     }
 
     /// hash → sort → ranges → reorder → neighbours → density (ρ, α) →
-    /// divergence solve → viscosity (non-pressure forces) → density solve →
-    /// integrate. Each solve is one compute pass: its warm start, then the
+    /// divergence solve → viscosity (non-pressure forces) → surface tension
+    /// (`surface`: σ or adhesion > 0) → density solve → integrate. Each solve is one compute pass: its warm start, then the
     /// recorded number of (error, check, update), the error and update
     /// dispatched indirectly with counts the check sets to zero once the
     /// error is met, and a last error and check.
@@ -94,6 +94,7 @@ impl Fluid {
         d: &Dfsph,
         offset: u32,
         timed: bool,
+        surface: bool,
     ) {
         let dp = &d.pipelines;
         self.encode_grid(encoder, offset, timed);
@@ -119,8 +120,35 @@ impl Fluid {
         pass(encoder, Stage::Density, &dp.density, Writes::Warm);
         self.encode_solve(encoder, d, 0, Stage::Divergence, offset, timed);
         pass(encoder, Stage::Viscosity, &dp.viscosity, Writes::Nothing);
+        if surface {
+            self.encode_surface_tension(encoder, d, offset, timed);
+        }
         self.encode_solve(encoder, d, 1, Stage::Pressure, offset, timed);
         pass(encoder, Stage::Integrate, &dp.integrate, Writes::Nothing);
+    }
+
+    /// Akinci's normals into their texture, then the surface tension and
+    /// adhesion added to the accelerations: one compute pass, one timer.
+    fn encode_surface_tension(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        d: &Dfsph,
+        offset: u32,
+        timed: bool,
+    ) {
+        let dp = &d.pipelines;
+        let (x, y) = Self::groups(self.n);
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(Stage::SurfaceTension.label()),
+            timestamp_writes: self.timestamps(timed, Stage::SurfaceTension),
+        });
+        pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
+        pass.set_bind_group(1, d.gather.group(Writes::Normal), &[]);
+        pass.set_pipeline(&dp.normals);
+        pass.dispatch_workgroups(x, y, 1);
+        pass.set_bind_group(1, d.gather.group(Writes::Nothing), &[]);
+        pass.set_pipeline(&dp.surface_tension);
+        pass.dispatch_workgroups(x, y, 1);
     }
 
     fn encode_solve(

@@ -31,15 +31,18 @@ pub(crate) enum Writes {
     Velocity,
     /// This iteration's κ: the error passes.
     Kappa,
+    /// The surface normals: `dfsph::normals`.
+    Normal,
 }
 
 /// Every [`Writes`], in declaration order (`w as usize` indexes it).
-const VARIANTS: [Writes; 5] = [
+const VARIANTS: [Writes; 6] = [
     Writes::Nothing,
     Writes::Neighbours,
     Writes::Warm,
     Writes::Velocity,
     Writes::Kappa,
+    Writes::Normal,
 ];
 
 /// One gather texture: its format, the binding it is sampled at, the
@@ -51,7 +54,7 @@ struct Slot {
     write: Option<(u32, Writes)>,
 }
 
-const SLOTS: [Slot; 5] = [
+const SLOTS: [Slot; 6] = [
     Slot {
         label: "dfsph::nbr_tex",
         format: wgpu::TextureFormat::R32Uint,
@@ -82,6 +85,12 @@ const SLOTS: [Slot; 5] = [
         read: 4,
         write: Some((8, Writes::Warm)),
     },
+    Slot {
+        label: "dfsph::normal_tex",
+        format: wgpu::TextureFormat::Rgba32Float,
+        read: 9,
+        write: Some((10, Writes::Normal)),
+    },
 ];
 
 /// Where the lists, positions and velocities are in [`SLOTS`].
@@ -111,9 +120,9 @@ pub(crate) fn rows(entries: u64) -> u32 {
 
 /// Entries of each gather texture for `n` particles (the lists: a count and
 /// `max_neighbours` slots each).
-fn entries(n: u32, max_neighbours: u32) -> [u64; 5] {
+fn entries(n: u32, max_neighbours: u32) -> [u64; 6] {
     let n = n as u64;
-    [n * (1 + max_neighbours as u64), n, n, n, n]
+    [n * (1 + max_neighbours as u64), n, n, n, n, n]
 }
 
 /// The tallest gather texture `n` particles need (checked against the
@@ -127,9 +136,9 @@ pub(crate) fn max_rows(n: u32, max_neighbours: u32) -> u32 {
 }
 
 pub(crate) struct Gather {
-    textures: [wgpu::Texture; 5],
-    layouts: [wgpu::BindGroupLayout; 5],
-    groups: [wgpu::BindGroup; 5],
+    textures: [wgpu::Texture; 6],
+    layouts: [wgpu::BindGroupLayout; 6],
+    groups: [wgpu::BindGroup; 6],
 }
 
 impl Gather {
@@ -157,7 +166,7 @@ impl Gather {
                 view_formats: &[],
             })
         });
-        let views: [wgpu::TextureView; 5] =
+        let views: [wgpu::TextureView; 6] =
             std::array::from_fn(|t| textures[t].create_view(&Default::default()));
         let layouts = VARIANTS.map(|w| {
             let entries: Vec<_> = SLOTS

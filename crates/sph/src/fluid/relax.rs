@@ -45,7 +45,8 @@ impl Fluid {
         encoder.clear_buffer(&self.buffers.ext_forces, 0, None);
         for s in 0..count {
             match &self.dfsph {
-                Some(d) => self.encode_dfsph_substep(&mut encoder, d, 0, false),
+                // relaxed with no surface tension (relax_setup)
+                Some(d) => self.encode_dfsph_substep(&mut encoder, d, 0, false, false),
                 None => self.encode_substep(&mut encoder, 0, false),
             }
             if (s + 1) % coast == 0 || s + 1 == count {

@@ -136,7 +136,10 @@ impl Fluid {
         for s in 0..count {
             let offset = ((first + s) as u64 * SLOT) as u32;
             match &self.dfsph {
-                Some(d) => self.encode_dfsph_substep(encoder, d, offset, timed && s == 0),
+                Some(d) => {
+                    let surface = self.derived.cohesion > 0.0 || self.derived.adhesion > 0.0;
+                    self.encode_dfsph_substep(encoder, d, offset, timed && s == 0, surface)
+                }
                 None => self.encode_substep(encoder, offset, timed && s == 0),
             }
             if bodies > 0 {
