@@ -244,6 +244,14 @@ fn semantic_errors_are_invalid_with_a_message() {
     );
     assert!(m.contains("viscosity"), "{m}");
     let m = invalid_message(
+        "sigma.ron",
+        &GOOD.replace(
+            "fluid_blocks:",
+            "fluid: (surface_tension: -0.07),\n    fluid_blocks:",
+        ),
+    );
+    assert!(m.contains("surface_tension"), "{m}");
+    let m = invalid_message(
         "size.ron",
         &GOOD.replace("half_size: (2.0, 2.0)", "half_size: (2.0, 0.0)"),
     );

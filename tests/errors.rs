@@ -6,7 +6,9 @@ mod common;
 use common::gpu;
 use glam::{Quat, Vec3};
 use onde_sph::setup::dam_break;
-use onde_sph::{Collider, ColliderShape, Fluid, FluidError, FluidParams, Particle, Pointer};
+use onde_sph::{
+    Collider, ColliderShape, Fluid, FluidError, FluidParams, Particle, Pointer, Solver,
+};
 
 fn new(params: FluidParams, particles: &[Particle]) -> Result<Fluid, FluidError> {
     let g = gpu();
@@ -86,6 +88,53 @@ fn each_bad_parameter_is_named() {
             "viscosity",
             FluidParams {
                 viscosity: -1.0,
+                ..base
+            },
+        ),
+        (
+            "surface_tension",
+            FluidParams {
+                surface_tension: -0.01,
+                ..base
+            },
+        ),
+        (
+            "surface_tension",
+            FluidParams {
+                surface_tension: f32::NAN,
+                ..base
+            },
+        ),
+        (
+            // over the capillary bound at this spacing (17 cm) and 16
+            // sub-steps, about 7.5e5 N/m: sub-steps short enough for its
+            // capillary waves would not fit a 60 Hz frame
+            "surface_tension",
+            FluidParams {
+                surface_tension: 1e7,
+                ..base
+            },
+        ),
+        (
+            "surface_tension",
+            FluidParams {
+                surface_tension: 0.0728,
+                solver: Solver::Wcsph,
+                ..base
+            },
+        ),
+        (
+            "adhesion",
+            FluidParams {
+                surface_tension: 0.0728,
+                adhesion: 1.5,
+                ..base
+            },
+        ),
+        (
+            "adhesion",
+            FluidParams {
+                adhesion: 0.5,
                 ..base
             },
         ),

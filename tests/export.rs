@@ -5,6 +5,7 @@ mod common;
 
 use common::gpu;
 use onde_sph::Fluid;
+use onde_sph::FluidParams;
 use onde_sph::export::{Summary, read_ply, write_ply, write_ply_file};
 use onde_sph::setup::dam_break;
 
@@ -80,36 +81,48 @@ fn summary_agrees_with_the_particles() {
     assert!((s.kinetic_energy - 0.5 * d.mass as f64 * 25.0).abs() < 1e-9);
 }
 
+/// With and without surface tension: the timings exist exactly where the
+/// adapter has timestamp queries, every pass that ran took time, and the
+/// surface tension pass is not run at σ = 0 (its stage an empty pass).
 #[test]
 fn stage_timings_exist_exactly_with_timestamp_queries() {
     let g = gpu();
     let (params, particles) = dam_break(4000);
-    let mut fluid = Fluid::new(&g.device, &g.queue, params, &particles).unwrap();
-    for _ in 0..4 {
-        let mut enc = g.device.create_command_encoder(&Default::default());
-        fluid.step(&mut enc, 1.0 / 60.0);
-        g.queue.submit([enc.finish()]);
-        fluid.fetch_timings();
-        g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
-    }
-    let has = g
-        .device
-        .features()
-        .contains(wgpu::Features::TIMESTAMP_QUERY);
-    let timings = fluid.stage_timings();
-    assert_eq!(
-        timings.is_some(),
-        has,
-        "timings {timings:?}, timestamp queries {has}"
-    );
-    if let Some(ms) = timings {
+    for sigma in [0.0728, 0.0] {
+        let params = FluidParams {
+            surface_tension: sigma,
+            ..params
+        };
+        let mut fluid = Fluid::new(&g.device, &g.queue, params, &particles).unwrap();
+        for _ in 0..4 {
+            let mut enc = g.device.create_command_encoder(&Default::default());
+            fluid.step(&mut enc, 1.0 / 60.0);
+            g.queue.submit([enc.finish()]);
+            fluid.fetch_timings();
+            g.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+        }
+        let has = g
+            .device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY);
+        let timings = fluid.stage_timings();
+        assert_eq!(
+            timings.is_some(),
+            has,
+            "timings {timings:?}, timestamp queries {has}"
+        );
+        let Some(ms) = timings else { continue };
         assert_eq!(ms.len(), fluid.stages().len());
         assert_eq!(fluid.stages(), &onde_sph::DFSPH_STAGES[..]);
-        // every pass ran, so every stage took time (timestamps are in ns)
-        assert!(
-            ms.iter().all(|t| t.is_finite() && *t > 0.0),
-            "a stage took no time: {ms:?}"
-        );
+        // every pass that ran took time (timestamps are in ns)
+        for (stage, t) in fluid.stages().iter().zip(&ms) {
+            assert!(t.is_finite(), "{stage}: {t}");
+            if *stage == "surface_tension" && sigma == 0.0 {
+                assert!(*t < 0.05, "σ 0, the surface tension stage took {t} ms");
+            } else {
+                assert!(*t > 0.0, "σ {sigma}: {stage} took no time: {ms:?}");
+            }
+        }
     }
 }
 

@@ -399,3 +399,63 @@ fn hot_reload_picks_up_an_edit_and_a_broken_file_keeps_the_fluid() {
     assert_eq!(count(&later), count(&running));
     assert_ne!(later, running, "the fluid stopped");
 }
+
+/// Surface tension on every shipped level, at water's σ = 0.0728 N/m and
+/// ten times that (the drops level: its own 2 N/m), against the same level
+/// with none: a simulated second each, sane, with the fastest particle of
+/// the run and the most kinetic energy at most 10 % over what the runs
+/// without surface tension reach. Those are five, σ = 0 to 4e-6 N/m (no
+/// force to speak of), whose fastest particles differ by up to 14 % (the
+/// canal: 4.60 and 5.24 m/s) from the chaos of the splashes alone.
+#[test]
+#[ignore = "long: cargo test -- --ignored --skip known_limit"]
+fn surface_tension_explodes_no_shipped_level() {
+    const FRAMES: u32 = 60;
+    let g = gpu();
+    for (name, path) in available_levels() {
+        let level = load_level(&path).unwrap();
+        let own = level.fluid.surface_tension;
+        let strong = if own > 0.0 { own } else { 0.728 };
+        // (σ, fastest, most kinetic energy)
+        let mut runs = Vec::new();
+        for sigma in [0.0, 1e-6, 2e-6, 3e-6, 4e-6, 0.0728, strong] {
+            let mut level = level.clone();
+            level.fluid.surface_tension = sigma;
+            if sigma < 0.01 {
+                level.fluid.adhesion = 0.0;
+            }
+            let scene = Scene::from_level(&level);
+            let size = FluidOptions {
+                particles: Some(1500),
+                ..Default::default()
+            };
+            let mut fluid = build_fluid(&g.device, &g.queue, &level, &scene, size).unwrap();
+            let opts = HeadlessOptions {
+                frames: FRAMES,
+                frame_dt: 1.0 / 60.0,
+                ..Default::default()
+            };
+            let mut bodies = world(&fluid, &scene);
+            let (mut vmax, mut energy) = (0.0f64, 0.0f64);
+            let summary = run_headless(&g.device, &g.queue, &mut fluid, &mut bodies, &opts, |f| {
+                vmax = vmax.max(f.summary.max_speed);
+                energy = energy.max(f.summary.kinetic_energy);
+            })
+            .unwrap();
+            assert_sane(&level, &fluid.read_particles().unwrap());
+            eprintln!(
+                "{name}, σ {sigma} N/m: fastest {vmax:.3} m/s, most kinetic energy {energy:.2} J; {summary}"
+            );
+            runs.push((sigma, vmax, energy));
+        }
+        let (controls, tense) = runs.split_at(5);
+        let fastest = controls.iter().map(|r| r.1).fold(0.0, f64::max);
+        let energy = controls.iter().map(|r| r.2).fold(0.0, f64::max);
+        for (sigma, v, e) in tense {
+            assert!(
+                *v <= 1.1 * fastest && *e <= 1.1 * energy,
+                "{name}, σ {sigma}: {v:.3} m/s and {e:.2} J against {fastest:.3} m/s and {energy:.2} J without"
+            );
+        }
+    }
+}

@@ -250,6 +250,67 @@ fn the_drop_holds_laplaces_pressure() {
     assert!((measured / expected - 1.0).abs() < 0.2);
 }
 
+/// The contact angle of a drop resting on the floor in zero gravity, for
+/// `adhesion`: a cube of water let go on the floor settles into a spherical
+/// cap, whose height h and volume V give the sphere's radius
+/// R = (3V / (π h²) + h) / 3 and cos θ = 1 − h / R.
+fn contact_angle(adhesion: f32) -> f32 {
+    let s = 0.005;
+    let cells = 12.0;
+    let side = 4.0 * cells * s;
+    let params = FluidParams {
+        particle_spacing: s,
+        gravity: Vec3::ZERO,
+        viscosity: 0.1,
+        container: Aabb::new(Vec3::ZERO, Vec3::splat(side)),
+        surface_tension: 0.2912,
+        adhesion,
+        ..FluidParams::default()
+    };
+    let c = 0.5 * side;
+    let a = 0.5 * cells * s;
+    let block = Aabb::new(
+        Vec3::new(c - a, 0.0, c - a),
+        Vec3::new(c + a, 2.0 * a, c + a),
+    );
+    let particles = fill_box(block, s);
+    let mut fluid = CpuFluid::new(params, &particles).unwrap();
+    run_fluid(&mut fluid, 3.0);
+    let ps = fluid.particles();
+    let height = ps.iter().map(|p| p.position.y).fold(0.0, f32::max) + 0.5 * s;
+    let volume = ps.len() as f32 * s * s * s;
+    let radius = (3.0 * volume / (std::f32::consts::PI * height * height) + height) / 3.0;
+    let bottom = ps.iter().map(|p| p.position.y).fold(f32::MAX, f32::min);
+    eprintln!(
+        "adhesion {adhesion}: cap height {height:.4} m, sphere radius {radius:.4} m, lowest particle {bottom:.4} m"
+    );
+    (1.0 - height / radius).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+/// The contact angle falls as adhesion rises, within 25° of Young–Dupré's
+/// cos θ = 2 · adhesion − 1 (the angles measured are in docs/physics.md; at
+/// adhesion 1 the water wets the floor completely, spreads to the walls
+/// and climbs them, and has no angle to measure).
+#[test]
+#[ignore = "long: three drops, 9 simulated seconds on the CPU backend"]
+fn adhesion_sets_the_contact_angle() {
+    let angles: Vec<(f32, f32)> = [0.25, 0.5, 0.75]
+        .into_iter()
+        .map(|a| (a, contact_angle(a)))
+        .collect();
+    for (a, theta) in &angles {
+        let ideal = (2.0 * a - 1.0f32).clamp(-1.0, 1.0).acos().to_degrees();
+        eprintln!("adhesion {a}: contact angle {theta:.0}° (Young–Dupré {ideal:.0}°)");
+        assert!((theta - ideal).abs() < 25.0, "adhesion {a}: {theta:.0}°");
+    }
+    for w in angles.windows(2) {
+        assert!(
+            w[1].1 < w[0].1,
+            "more adhesion, no smaller angle: {angles:?}"
+        );
+    }
+}
+
 #[test]
 #[ignore = "exploration"]
 fn explore() {
@@ -275,4 +336,10 @@ fn explore() {
         2.0 * sigma / drop.radius,
         settled_roundness(&samples, 0.5)
     );
+}
+
+fn run_fluid(fluid: &mut CpuFluid, seconds: f32) {
+    for _ in 0..(seconds * 60.0).round() as usize {
+        fluid.step(1.0 / 60.0);
+    }
 }

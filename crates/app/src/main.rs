@@ -85,6 +85,9 @@ struct Cli {
     /// The water's colour: speed, density, water or pressure (the panel can change it).
     #[arg(long, default_value = "water", value_parser = parse_color)]
     color: ColorMode,
+    /// Draw the particles as lit spheres instead of the water's surface (the panel can change it).
+    #[arg(long)]
+    spheres: bool,
 }
 
 fn parse_sim(name: &str) -> Result<Sim, String> {
@@ -201,6 +204,7 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
             sim,
         },
         color_mode: cli.color,
+        surface: !cli.spheres,
         ..Controls::default()
     };
     if cli.soak {

@@ -177,7 +177,7 @@ pub fn wall_adhesion(d: f32, reach: f32) -> f32 {
 /// ∫_0^1 t⁴ g(t) dt for the cohesion spline C(r) = 32/(π H⁹) H⁶ g(r/H):
 /// with it a continuum of density ρ0 under pairwise forces γ m² C has the
 /// surface tension σ = (π/8) ρ0² γ ∫ r⁴ C(r) dr = 4 ρ0² γ H² · this
-/// (docs/physics.md, Surface tension). About 2.6e-4.
+/// (docs/physics.md, Surface tension): 7.457e-4.
 pub fn cohesion_moment() -> f64 {
     let g = |t: f64| {
         let c = (1.0 - t).powi(3) * t.powi(3);

@@ -53,8 +53,8 @@ pub use error::FluidError;
 pub use fluid::{DebugState, Fluid};
 pub use foam::{DiffuseKind, DiffuseParticle, FoamSettings};
 pub use params::{
-    Aabb, CELL_REACH, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS, Solver,
-    substeps,
+    Aabb, CELL_REACH, DerivedParams, FluidParams, MAX_CELLS, MAX_ITERATIONS, MAX_SUBSTEPS,
+    SURFACE_TENSION_CALIBRATION, Solver, capillary_dt, max_surface_tension, substeps,
 };
 pub use particle::{Collider, ColliderShape, MAX_COLLIDERS, Particle, ParticleState, Pointer};
 pub use plan::{StepPlan, StepReport};

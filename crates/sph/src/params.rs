@@ -427,13 +427,15 @@ fn cohesion_coefficient(sigma: f32, rho0: f32, h: f32) -> f32 {
 }
 
 /// Akinci's β for a wall whose work of adhesion is `share` × 2σ (the
-/// water's own work of cohesion): W = β ρ0² ∫ d G_A(d) dd.
+/// water's own work of cohesion): W = β ρ0² ∫ d G_A(d) dd (not divided by
+/// the cohesion's calibration: so measured, the contact angles come within
+/// 15° of Young–Dupré's; divided, 45–85° above).
 fn adhesion_coefficient(share: f32, sigma: f32, rho0: f32, h: f32) -> f32 {
     if share <= 0.0 || sigma <= 0.0 {
         return 0.0;
     }
     let moment = kernel::adhesion_moment(2.0 * h);
-    let work = 2.0 * share as f64 * sigma as f64 / SURFACE_TENSION_CALIBRATION;
+    let work = 2.0 * share as f64 * sigma as f64;
     (work / ((rho0 as f64).powi(2) * moment)) as f32
 }
 

@@ -39,6 +39,10 @@ impl Default for Controls {
 
 pub const STIFFNESS_RANGE: std::ops::RangeInclusive<f32> = 50.0..=5000.0;
 pub const VISCOSITY_RANGE: std::ops::RangeInclusive<f32> = 0.0..=20.0;
+/// Surface tension σ (N/m): water's is 0.0728. The top, 27 times water's,
+/// stays under the capillary bound (`onde_sph::max_surface_tension`: 8.9
+/// N/m) at the panel's finest spacing and fewest sub-steps.
+pub const SURFACE_TENSION_RANGE: std::ops::RangeInclusive<f32> = 0.0..=2.0;
 pub const SPACING_RANGE: std::ops::RangeInclusive<f32> = 0.025..=0.1;
 pub const SUBSTEP_RANGE: std::ops::RangeInclusive<u32> = 1..=64;
 pub const GRAVITY_RANGE: std::ops::RangeInclusive<f32> = -30.0..=30.0;

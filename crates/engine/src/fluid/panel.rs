@@ -9,7 +9,7 @@ use onde_sph::{Fluid, FluidParams, Solver};
 use super::color::ColorMode;
 use super::controls::{
     Controls, FrameTimes, GRAVITY_RANGE, POINTER_RADIUS_RANGE, POINTER_STRENGTH_RANGE,
-    SPACING_RANGE, STIFFNESS_RANGE, SUBSTEP_RANGE, VISCOSITY_RANGE,
+    SPACING_RANGE, STIFFNESS_RANGE, SUBSTEP_RANGE, SURFACE_TENSION_RANGE, VISCOSITY_RANGE,
 };
 
 /// Tolerances the panel offers (fractions of ρ0): 0.01 % to 2 %.
@@ -209,6 +209,11 @@ fn contents(
             changed |= ui.radio_value(&mut params.solver, solver, label).changed();
         }
     });
+    // surface tension runs in the DFSPH solver only
+    if params.solver == Solver::Wcsph {
+        params.surface_tension = 0.0;
+        params.adhesion = 0.0;
+    }
     match params.solver {
         Solver::Wcsph => {
             changed |= ui
@@ -248,6 +253,22 @@ fn contents(
                 .changed();
             changed |= ui
                 .add(egui::Slider::new(&mut params.cfl, 0.1..=0.8).text("CFL λ"))
+                .changed();
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut params.surface_tension, SURFACE_TENSION_RANGE)
+                        .text("surface tension σ (N/m)"),
+                )
+                .changed();
+            // adhesion is a share of the cohesion: nothing to share at σ = 0
+            if params.surface_tension == 0.0 {
+                params.adhesion = 0.0;
+            }
+            changed |= ui
+                .add_enabled(
+                    params.surface_tension > 0.0,
+                    egui::Slider::new(&mut params.adhesion, 0.0..=1.0).text("adhesion"),
+                )
                 .changed();
         }
     }

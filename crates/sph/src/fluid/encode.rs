@@ -122,6 +122,13 @@ impl Fluid {
         pass(encoder, Stage::Viscosity, &dp.viscosity, Writes::Nothing);
         if surface {
             self.encode_surface_tension(encoder, d, offset, timed);
+        } else if timed {
+            // an empty pass, so the stage's timestamps are written (0 ms)
+            // rather than read unwritten
+            encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(Stage::SurfaceTension.label()),
+                timestamp_writes: self.timestamps(timed, Stage::SurfaceTension),
+            });
         }
         self.encode_solve(encoder, d, 1, Stage::Pressure, offset, timed);
         pass(encoder, Stage::Integrate, &dp.integrate, Writes::Nothing);
