@@ -42,7 +42,10 @@ fn with_tension(params: FluidParams, on: bool) -> FluidParams {
 /// the last timed one.
 fn measure(gpu: &Gpu, params: FluidParams, particles: &[Particle], sim: Sim) -> (f64, Vec<f32>) {
     let mut fluid = Fluid::with_sim(&gpu.device, &gpu.queue, params, particles, sim).unwrap();
-    substep(gpu, &mut fluid);
+    // lavapipe compiles a kernel at its first dispatches: not the cost
+    for _ in 0..5 {
+        substep(gpu, &mut fluid);
+    }
     let runs = 10;
     let t = Instant::now();
     for _ in 0..runs {
@@ -87,9 +90,9 @@ fn bench(c: &mut Criterion) {
         gpu.describe()
     );
     println!(
-        "| N | backend | σ (N/m), adhesion | ms/sub-step | stages (ms) | surface tension | vs off |"
+        "| N | backend | σ (N/m), adhesion | ms/sub-step | stages (ms) | surface tension | over the other stages | wall vs off |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     let mut off = 0.0;
     for (n, backend, on, ms, stages) in rows {
         if !on {
@@ -106,10 +109,12 @@ fn bench(c: &mut Criterion) {
             .and_then(|k| stages.get(k))
             .copied()
             .unwrap_or(0.0);
+        let rest: f32 = stages.iter().sum::<f32>() - st;
         println!(
-            "| {n} | {backend} | {} | {ms:.2} | {} | {st:.2} | {:+.1} % |",
+            "| {n} | {backend} | {} | {ms:.2} | {} | {st:.2} | {:+.1} % | {:+.1} % |",
             if on { "0.0728, 0.3" } else { "0, 0" },
             parts.join(", "),
+            100.0 * st / rest.max(1e-6),
             100.0 * (ms / off - 1.0)
         );
     }
