@@ -1,5 +1,5 @@
-//! What surface tension costs a sub-step: salva's dam break (8 232
-//! particles) with σ = 0 and with water's σ = 0.0728 N/m and adhesion 0.3,
+//! What surface tension costs a sub-step: a dam break of 8 000 particles
+//! (`setup::dam_break(8_232)`) with σ = 0 and with water's σ = 0.0728 N/m and adhesion 0.3,
 //! one sub-step at a time from the same start, on the GPU path and on the
 //! CPU backend, with each backend's stage timers (GPU timestamps where the
 //! adapter has them; the CPU backend's wall clock). `ONDE_BENCH_SIZES`
@@ -86,7 +86,7 @@ fn bench(c: &mut Criterion) {
     }
     group.finish();
     println!(
-        "\nadapter: {}; one 2 ms sub-step of salva's dam break, mean of 10",
+        "\nadapter: {}; one 2 ms sub-step of a dam break, mean of 10",
         gpu.describe()
     );
     println!(

@@ -403,8 +403,9 @@ fn hot_reload_picks_up_an_edit_and_a_broken_file_keeps_the_fluid() {
 /// Surface tension on every shipped level, at water's σ = 0.0728 N/m and
 /// ten times that (the drops level: its own 2 N/m), against the same level
 /// with none: a simulated second each, sane, with the fastest particle of
-/// the run and the most kinetic energy at most 10 % over what the runs
-/// without surface tension reach. Those are five, σ = 0 to 4e-6 N/m (no
+/// the run at most 10 % over what the runs without surface tension reach,
+/// and the most kinetic energy at most 10 % over theirs plus the surface
+/// energy σA of the level's blocks (which rounding them releases). Those are five, σ = 0 to 4e-6 N/m (no
 /// force to speak of), whose fastest particles differ by up to 14 % (the
 /// canal: 4.60 and 5.24 m/s) from the chaos of the splashes alone.
 #[test]
@@ -451,10 +452,21 @@ fn surface_tension_explodes_no_shipped_level() {
         let (controls, tense) = runs.split_at(5);
         let fastest = controls.iter().map(|r| r.1).fold(0.0, f64::max);
         let energy = controls.iter().map(|r| r.2).fold(0.0, f64::max);
+        // the blocks' faces: a block's surface energy σA is what rounding
+        // it may turn into motion
+        let area: f64 = level
+            .fluid_blocks
+            .iter()
+            .map(|b| {
+                let d = (b.max - b.min).as_dvec3();
+                2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+            })
+            .sum();
         for (sigma, v, e) in tense {
+            let budget = 1.1 * energy + *sigma as f64 * area;
             assert!(
-                *v <= 1.1 * fastest && *e <= 1.1 * energy,
-                "{name}, σ {sigma}: {v:.3} m/s and {e:.2} J against {fastest:.3} m/s and {energy:.2} J without"
+                *v <= 1.1 * fastest && *e <= budget,
+                "{name}, σ {sigma}: {v:.3} m/s and {e:.4} J against {fastest:.3} m/s and {energy:.4} J without (budget {budget:.4} J)"
             );
         }
     }

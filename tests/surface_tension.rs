@@ -140,6 +140,9 @@ fn period(samples: &[Sample]) -> Option<f32> {
             w[0].t + (w[1].t - w[0].t) * a / (a - b)
         })
         .collect();
+    if std::env::var("ONDE_CROSSINGS").is_ok() {
+        eprintln!("crossings {crossings:.3?}");
+    }
     (crossings.len() >= 2).then(|| 2.0 * (crossings[1] - crossings[0]))
 }
 
@@ -329,6 +332,11 @@ fn explore() {
     let samples = run(&mut drop, secs);
     let tail = &samples[samples.len() / 2..];
     let p = tail.iter().map(|s| s.inner_pressure).sum::<f32>() / tail.len() as f32;
+    eprintln!(
+        "period {:?} (Rayleigh {:.3})",
+        period(&samples),
+        drop.rayleigh_period()
+    );
     eprintln!(
         "n {} R {:.4} p_in {p:.3} 2σ/R {:.3} round {:.3}",
         drop.fluid.len(),
