@@ -11,7 +11,7 @@ use common::{assert_level_sane as assert_sane, gpu};
 use glam::Vec3;
 use onde_engine::bodies::BodyWorld;
 use onde_engine::fluid::{Controls, FluidOptions, SphHook, build_fluid};
-use onde_engine::headless::{HeadlessOptions, run_headless};
+use onde_engine::headless::{FrameStats, HeadlessOptions, RunSummary, run_headless};
 use onde_engine::level::parse_level;
 use onde_engine::{FluidHook, InteractionState, Level, Scene, available_levels, load_level};
 use onde_sph::export::{Summary, read_ply};
@@ -31,31 +31,37 @@ fn frames(fluid: &mut Fluid, n: u32) {
     }
 }
 
+const FRAMES: u32 = 60;
+
+/// `level` at 1 500 particles for a simulated second (the dam break's surge
+/// has hit the far wall; the 100 000-sub-step soak is `onde --headless
+/// --soak`), headless with its bodies, `each` after every frame.
+fn one_second(level: &Level, each: impl FnMut(&FrameStats)) -> (RunSummary, Fluid) {
+    let g = gpu();
+    let scene = Scene::from_level(level);
+    let size = FluidOptions {
+        particles: Some(1500),
+        ..Default::default()
+    };
+    let mut fluid = build_fluid(&g.device, &g.queue, level, &scene, size).unwrap();
+    let opts = HeadlessOptions {
+        frames: FRAMES,
+        frame_dt: 1.0 / 60.0,
+        ..Default::default()
+    };
+    let mut bodies = world(&fluid, &scene);
+    let summary = run_headless(&g.device, &g.queue, &mut fluid, &mut bodies, &opts, each).unwrap();
+    (summary, fluid)
+}
+
 #[test]
 #[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn every_shipped_level_runs_headless() {
-    const FRAMES: u32 = 60;
-    let g = gpu();
     let levels = available_levels();
     assert!(levels.len() >= 3, "levels: {levels:?}");
     for (name, path) in levels {
         let level = load_level(&path).unwrap();
-        let scene = Scene::from_level(&level);
-        let size = FluidOptions {
-            particles: Some(1500),
-            ..Default::default()
-        };
-        let mut fluid = build_fluid(&g.device, &g.queue, &level, &scene, size).unwrap();
-        let opts = HeadlessOptions {
-            // a simulated second: the dam break's surge has hit the far
-            // wall; the 100 000-sub-step soak is `onde --headless --soak`
-            frames: FRAMES,
-            frame_dt: 1.0 / 60.0,
-            ..Default::default()
-        };
-        let mut bodies = world(&fluid, &scene);
-        let summary =
-            run_headless(&g.device, &g.queue, &mut fluid, &mut bodies, &opts, |_| {}).unwrap();
+        let (summary, fluid) = one_second(&level, |_| {});
         assert_eq!(summary.frames, FRAMES);
         // every frame simulates its 1/60 s, capped sub-steps or not
         assert!(
@@ -411,8 +417,6 @@ fn hot_reload_picks_up_an_edit_and_a_broken_file_keeps_the_fluid() {
 #[test]
 #[ignore = "long: cargo test -- --ignored --skip known_limit"]
 fn surface_tension_explodes_no_shipped_level() {
-    const FRAMES: u32 = 60;
-    let g = gpu();
     for (name, path) in available_levels() {
         let level = load_level(&path).unwrap();
         let own = level.fluid.surface_tension;
@@ -425,24 +429,11 @@ fn surface_tension_explodes_no_shipped_level() {
             if sigma < 0.01 {
                 level.fluid.adhesion = 0.0;
             }
-            let scene = Scene::from_level(&level);
-            let size = FluidOptions {
-                particles: Some(1500),
-                ..Default::default()
-            };
-            let mut fluid = build_fluid(&g.device, &g.queue, &level, &scene, size).unwrap();
-            let opts = HeadlessOptions {
-                frames: FRAMES,
-                frame_dt: 1.0 / 60.0,
-                ..Default::default()
-            };
-            let mut bodies = world(&fluid, &scene);
             let (mut vmax, mut energy) = (0.0f64, 0.0f64);
-            let summary = run_headless(&g.device, &g.queue, &mut fluid, &mut bodies, &opts, |f| {
+            let (summary, fluid) = one_second(&level, |f| {
                 vmax = vmax.max(f.summary.max_speed);
                 energy = energy.max(f.summary.kinetic_energy);
-            })
-            .unwrap();
+            });
             assert_sane(&level, &fluid.read_particles().unwrap());
             eprintln!(
                 "{name}, σ {sigma} N/m: fastest {vmax:.3} m/s, most kinetic energy {energy:.2} J; {summary}"
