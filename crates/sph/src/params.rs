@@ -409,9 +409,11 @@ impl FluidParams {
     }
 }
 
-/// Measured share of the continuum's surface tension the particles' forces
-/// give (docs/physics.md, Surface tension): the cohesion coefficient is
-/// divided by it so the drop's Laplace pressure reads 2σ/R.
+/// How many times the continuum's surface tension the particles' forces
+/// give, measured from Rayleigh's drop (its period with γ from the
+/// continuum alone read σ × 2.3 at 2 000 particles, × 2.07 at 4 732;
+/// docs/physics.md, Surface tension): the cohesion coefficient is divided
+/// by it.
 pub const SURFACE_TENSION_CALIBRATION: f64 = 2.2;
 
 /// Akinci's γ for σ (N/m): the continuum's σ = 4 ρ0² γ H² I (H = 2h the
