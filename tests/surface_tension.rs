@@ -90,8 +90,7 @@ fn roundness(ps: &[ParticleState]) -> f32 {
 
 /// One sample of a run: time, the l = 2 elongation along the box's long
 /// axis (⟨x²⟩ − (⟨y²⟩ + ⟨z²⟩)/2, m²), roundness, the mean pressure of the
-/// particles within R/2 of the centre and of those beyond 1.2 R... and the
-/// fastest particle.
+/// particles within R/2 of the centre, and the fastest particle.
 #[derive(Clone, Copy, Debug)]
 struct Sample {
     t: f32,
@@ -140,9 +139,6 @@ fn period(samples: &[Sample]) -> Option<f32> {
             w[0].t + (w[1].t - w[0].t) * a / (a - b)
         })
         .collect();
-    if std::env::var("ONDE_CROSSINGS").is_ok() {
-        eprintln!("crossings {crossings:.3?}");
-    }
     (crossings.len() >= 2).then(|| 2.0 * (crossings[1] - crossings[0]))
 }
 
@@ -312,38 +308,6 @@ fn adhesion_sets_the_contact_angle() {
             "more adhesion, no smaller angle: {angles:?}"
         );
     }
-}
-
-#[test]
-#[ignore = "exploration"]
-fn explore() {
-    let env = |k: &str, d: f32| {
-        std::env::var(k)
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(d)
-    };
-    let s = env("S", 0.005);
-    let cells = env("CELLS", 20.0) as u32;
-    let sigma = env("SIGMA", 0.0728);
-    let mu = env("MU", 0.001);
-    let secs = env("SECS", 3.0);
-    let mut drop = Drop::new(s, cells, sigma, mu);
-    let samples = run(&mut drop, secs);
-    let tail = &samples[samples.len() / 2..];
-    let p = tail.iter().map(|s| s.inner_pressure).sum::<f32>() / tail.len() as f32;
-    eprintln!(
-        "period {:?} (Rayleigh {:.3})",
-        period(&samples),
-        drop.rayleigh_period()
-    );
-    eprintln!(
-        "n {} R {:.4} p_in {p:.3} 2σ/R {:.3} round {:.3}",
-        drop.fluid.len(),
-        drop.radius,
-        2.0 * sigma / drop.radius,
-        settled_roundness(&samples, 0.5)
-    );
 }
 
 fn run_fluid(fluid: &mut CpuFluid, seconds: f32) {

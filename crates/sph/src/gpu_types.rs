@@ -72,6 +72,12 @@ pub struct SimParams {
 }
 
 impl SimParams {
+    /// Whether the sub-step has surface tension or adhesion to run
+    /// (`dfsph::normals` and `dfsph::surface_tension`, or their twins).
+    pub fn surface_forces(&self) -> bool {
+        self.cohesion > 0.0 || self.adhesion > 0.0
+    }
+
     pub fn new(
         p: &FluidParams,
         d: &DerivedParams,

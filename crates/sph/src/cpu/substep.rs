@@ -73,7 +73,7 @@ impl CpuFluid {
         clock.lap(order_of, Stage::Divergence);
         let mut accel = pass.viscosity(&vel, &state, &ext);
         clock.lap(order_of, Stage::Viscosity);
-        if sp.cohesion > 0.0 || sp.adhesion > 0.0 {
+        if sp.surface_forces() {
             let normals = pass.normals(&state);
             pass.surface_tension(&state, &normals, &mut accel);
         }

@@ -84,7 +84,8 @@ impl Fluid {
 
     /// hash → sort → ranges → reorder → neighbours → density (ρ, α) →
     /// divergence solve → viscosity (non-pressure forces) → surface tension
-    /// (`surface`: σ or adhesion > 0) → density solve → integrate. Each solve is one compute pass: its warm start, then the
+    /// (`surface`: σ or adhesion > 0) → density solve → integrate. Each
+    /// solve is one compute pass: its warm start, then the
     /// recorded number of (error, check, update), the error and update
     /// dispatched indirectly with counts the check sets to zero once the
     /// error is met, and a last error and check.

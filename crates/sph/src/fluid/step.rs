@@ -101,6 +101,7 @@ impl Fluid {
                 .write_buffer(&self.buffers.colliders, 0, bytemuck::cast_slice(&gpu));
         }
         let mut bytes = vec![0u8; (SLOT * count as u64) as usize];
+        let mut surface = false;
         for s in 0..count {
             let mut sp = SimParams::new(
                 &self.params,
@@ -117,6 +118,7 @@ impl Fluid {
                 sp.max_iterations = d.recorded[0];
                 sp.max_iterations_density = d.recorded[1];
             }
+            surface = sp.surface_forces();
             let at = (s as u64 * SLOT) as usize;
             bytes[at..at + size_of::<SimParams>()].copy_from_slice(bytemuck::bytes_of(&sp));
         }
@@ -136,10 +138,7 @@ impl Fluid {
         for s in 0..count {
             let offset = ((first + s) as u64 * SLOT) as u32;
             match &self.dfsph {
-                Some(d) => {
-                    let surface = self.derived.cohesion > 0.0 || self.derived.adhesion > 0.0;
-                    self.encode_dfsph_substep(encoder, d, offset, timed && s == 0, surface)
-                }
+                Some(d) => self.encode_dfsph_substep(encoder, d, offset, timed && s == 0, surface),
                 None => self.encode_substep(encoder, offset, timed && s == 0),
             }
             if bodies > 0 {
