@@ -170,7 +170,8 @@ impl App {
         let particles = Particles {
             positions: self.fluid.positions_buffer(),
             velocities: self.fluid.velocities_buffer(),
-            count: self.fluid.len() as u32,
+            count: self.fluid.capacity() as u32,
+            live: Some(self.fluid.count_buffer()),
         };
         let scene = SceneTextures {
             color: &self.backdrop,
@@ -207,6 +208,7 @@ impl App {
                     positions,
                     velocities,
                     count,
+                    live: None,
                 });
             self.water.draw(&mut pass, foam);
         }

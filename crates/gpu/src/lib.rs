@@ -8,11 +8,13 @@
 #![warn(missing_docs)]
 
 pub mod bindings;
+pub mod indirect;
 pub mod readback;
 pub mod render;
 pub mod shader;
 pub mod timing;
 
+pub use indirect::IndirectInstances;
 pub use readback::{ReadBackError, read_buffer, read_rows, read_texture};
 pub use shader::Kernel;
 pub use timing::PassTimer;

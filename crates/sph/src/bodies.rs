@@ -94,6 +94,8 @@ pub(crate) struct Inputs<'a> {
     pub sorted_vel: &'a wgpu::Buffer,
     pub sorted_state: &'a wgpu::Buffer,
     pub sorted_accel: &'a wgpu::Buffer,
+    /// The ranges, whose tail holds the living count.
+    pub cell_start: &'a wgpu::Buffer,
     pub colliders: &'a wgpu::Buffer,
 }
 
@@ -112,7 +114,7 @@ impl BodyCoupling {
         };
         let partials = buffer("sph::body_partials", IMPULSE_BYTES * BODY_GROUPS as u64);
         let impulses = buffer("sph::body_impulses", IMPULSE_BYTES);
-        // only the bindings these passes use: nine storage buffers fit
+        // only the bindings these passes use: ten storage buffers fit
         // every adapter, where the whole group's fourteen plus three would not
         let stored = [
             (Binding::ExtForces, inputs.ext_forces),
@@ -121,6 +123,7 @@ impl BodyCoupling {
             (Binding::SortedVel, inputs.sorted_vel),
             (Binding::SortedState, inputs.sorted_state),
             (Binding::SortedAccel, inputs.sorted_accel),
+            (Binding::CellStart, inputs.cell_start),
             (Binding::BodyPartials, &partials),
             (Binding::BodyImpulses, &impulses),
             (Binding::Colliders, inputs.colliders),

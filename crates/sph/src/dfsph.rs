@@ -86,6 +86,7 @@ impl Dfsph {
         args: &wgpu::Buffer,
         params: &FluidParams,
         particles: &[Particle],
+        capacity: u32,
     ) -> Self {
         let ctl_layout = bindings::layout(device, "dfsph::ctl", &[bindings::storage(0, false)]);
         let ctl_group = bindings::group(
@@ -94,7 +95,7 @@ impl Dfsph {
             &ctl_layout,
             [args.as_entire_binding()],
         );
-        let gather = Gather::new(device, particles.len() as u32, MAX_NEIGHBOURS);
+        let gather = Gather::new(device, capacity, MAX_NEIGHBOURS);
         Self {
             pipelines: DfsphPipelines::new(device, main, &gather, &ctl_layout),
             ctl_group,

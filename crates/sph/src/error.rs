@@ -54,6 +54,24 @@ pub enum FluidError {
         /// What is wrong with it.
         reason: String,
     },
+    /// An emitter's field is out of range ([`crate::Emitter::validate`]).
+    #[error("emitter {index}: `{field}` {reason}")]
+    InvalidEmitter {
+        /// The emitter's index in the list given.
+        index: usize,
+        /// The field at fault, e.g. `"radius"`.
+        field: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A sink box is empty, not finite or outside the container.
+    #[error("sink {index}: {reason}")]
+    InvalidSink {
+        /// The sink's index in the list given.
+        index: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// External forces given, but not one per particle.
     #[error("{count} external forces given for {expected} particles")]
     ForceCountMismatch {

@@ -68,7 +68,20 @@ pub struct SimParams {
     pub cohesion: f32,
     /// Akinci's β ([`DerivedParams::adhesion`]), 0: no adhesion.
     pub adhesion: f32,
-    pub _pad: u32,
+    /// Sinks, in the colliders' array after the `num_colliders` solids.
+    pub num_sinks: u32,
+    /// The container's planes as walls: an open face lies far outside.
+    pub wall_min: [f32; 3],
+    /// First of this sub-step's emitter points in the candidate buffer.
+    pub emit_first: u32,
+    pub wall_max: [f32; 3],
+    /// This sub-step's emitter points (0: no `sph::emit`).
+    pub emit_count: u32,
+    /// 1: the fluid flows (emitters, sinks, open faces or room to grow):
+    /// dead and unused slots take key `num_cells` and integrate writes each
+    /// particle back to its sorted slot, so the alive come first.
+    pub compact: u32,
+    pub _pad: [u32; 3],
 }
 
 impl SimParams {
@@ -92,6 +105,7 @@ impl SimParams {
             radius: 0.0,
             strength: 0.0,
         });
+        let (wall_min, wall_max) = p.open.wall_box(&p.container);
         Self {
             box_min: p.container.min.to_array(),
             cell_size: d.cell_size,
@@ -128,7 +142,13 @@ impl SimParams {
             alpha_denom_floor: d.alpha_denom_floor,
             cohesion: d.cohesion,
             adhesion: d.adhesion,
-            _pad: 0,
+            num_sinks: 0,
+            wall_min: wall_min.to_array(),
+            emit_first: 0,
+            wall_max: wall_max.to_array(),
+            emit_count: 0,
+            compact: 0,
+            _pad: [0; 3],
         }
     }
 }
@@ -167,6 +187,26 @@ impl From<&Collider> for GpuCollider {
             velocity: c.velocity.to_array(),
             _pad2: 0,
             angular_velocity: c.angular_velocity.to_array(),
+            _pad3: 0,
+        }
+    }
+}
+
+impl GpuCollider {
+    /// A sink box, kind 2 (only `sph::hash` reads these, after the solids).
+    pub fn sink(b: &crate::Aabb) -> Self {
+        let c = (b.min + b.max) * 0.5;
+        Self {
+            center: c.to_array(),
+            kind: 2,
+            half_extents: ((b.max - b.min) * 0.5).to_array(),
+            _pad0: 0,
+            rotation: [0.0, 0.0, 0.0, 1.0],
+            prev_center: c.to_array(),
+            _pad1: 0,
+            velocity: [0.0; 3],
+            _pad2: 0,
+            angular_velocity: [0.0; 3],
             _pad3: 0,
         }
     }
@@ -211,6 +251,9 @@ pub struct GpuSolverCtl {
 pub struct GpuSolverHead {
     pub frame: GpuFrameStats,
     pub ctl: [GpuSolverCtl; 2],
+    /// The population at the frame's end, copied from `cell_start`'s tail:
+    /// living count, (unused), emitted total, removed total.
+    pub population: [u32; 4],
 }
 
 /// `FoamParams` in `shaders/sph/foam_common.wgsl`.

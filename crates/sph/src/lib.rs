@@ -28,6 +28,7 @@ pub mod device;
 mod dfsph;
 mod error;
 pub mod export;
+mod flow;
 mod fluid;
 pub mod foam;
 internal! { mod gpu_types; }
@@ -50,6 +51,9 @@ mod validate;
 pub use bodies::{BodyForces, BodyImpulse};
 pub use contract::{minimum_limits, optional_features, required_features, required_limits};
 pub use error::FluidError;
+pub use flow::{
+    EMIT_CLEARANCE, Emitter, FRAME_POINTS, Face, MAX_EMIT_POINTS, MAX_SINKS, OpenFaces, Population,
+};
 pub use fluid::{DebugState, Fluid};
 pub use foam::{DiffuseKind, DiffuseParticle, FoamSettings};
 pub use params::{

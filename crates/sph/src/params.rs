@@ -2,7 +2,7 @@ use glam::{UVec3, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::check_range;
-use crate::{FluidError, kernel};
+use crate::{FluidError, OpenFaces, kernel};
 
 /// Most sub-steps one `step` may take; the uniform buffer has a slot each.
 pub const MAX_SUBSTEPS: u32 = 64;
@@ -119,6 +119,12 @@ pub struct FluidParams {
     /// the measured contact angles are in docs/physics.md). Needs
     /// `surface_tension` > 0; 0 turns it off.
     pub adhesion: f32,
+    /// The most particles the fluid may hold (its buffers' size): room for
+    /// what emitters add. 0: as many as it starts with.
+    pub max_particles: u32,
+    /// The container's faces that are outflows ([`OpenFaces`]): a particle
+    /// crossing one is removed. DFSPH only.
+    pub open: OpenFaces,
 }
 
 impl Default for FluidParams {
@@ -142,6 +148,8 @@ impl Default for FluidParams {
             max_substeps: 16,
             surface_tension: 0.0,
             adhesion: 0.0,
+            max_particles: 0,
+            open: OpenFaces::NONE,
         }
     }
 }
@@ -226,9 +234,16 @@ impl DerivedParams {
             Solver::Dfsph => self.spacing / dt.max(1e-9),
         }
     }
-    /// Bits in use by a cell key; the sort sorts only these.
-    pub fn key_bits(&self) -> u32 {
-        32 - (self.num_cells().max(2) - 1).leading_zeros()
+    /// Bits in use by a cell key; the sort sorts only these. `flowing`:
+    /// with the key `num_cells` too, which the dead and unused slots take
+    /// so the sort puts them last.
+    pub fn key_bits(&self, flowing: bool) -> u32 {
+        let largest = if flowing {
+            self.num_cells()
+        } else {
+            self.num_cells() - 1
+        };
+        32 - largest.max(1).leading_zeros()
     }
 }
 
@@ -348,6 +363,13 @@ impl FluidParams {
                 name: "adhesion",
                 value: self.adhesion.to_string(),
                 allowed: "0 while surface_tension is 0 (adhesion is a share of the water's cohesion)",
+            });
+        }
+        if !self.open.is_empty() && self.solver != Solver::Dfsph {
+            return Err(FluidError::InvalidParameter {
+                name: "open",
+                value: format!("{:?}", self.open.faces()),
+                allowed: "no open face with solver Wcsph (outflows run in the DFSPH solver)",
             });
         }
         let cells = grid_dims(&c, cell_side(h)).as_u64vec3();
@@ -497,6 +519,7 @@ pub(crate) fn live_change(
         ("rest_density", old.rest_density == new.rest_density),
         ("container", old.container == new.container),
         ("solver", old.solver == new.solver),
+        ("max_particles", old.max_particles == new.max_particles),
     ];
     if let Some((name, _)) = fixed.iter().find(|(_, same)| !same) {
         return Err(FluidError::NeedsRebuild { name });

@@ -67,6 +67,7 @@ pub const DF_SURFACE_TENSION: Kernel = kernel!(
     "dfsph/surface_tension.wgsl",
     DFSPH_COMMON
 );
+pub const DF_EMIT: Kernel = kernel!("dfsph::emit", "dfsph/emit.wgsl", DFSPH_COMMON);
 pub const DF_INTEGRATE: Kernel = kernel!("dfsph::integrate", "dfsph/integrate.wgsl", DFSPH_COMMON);
 pub const BODY_FORCES: Kernel = kernel!("sph::body_forces", "sph/body_forces.wgsl", SPH_COMMON);
 pub const BODY_SUM: Kernel = kernel!("sph::body_sum", "sph/body_sum.wgsl", SPH_COMMON);
@@ -93,6 +94,7 @@ pub const ALL: &[Kernel] = &[
     DF_VISCOSITY,
     DF_NORMALS,
     DF_SURFACE_TENSION,
+    DF_EMIT,
     DF_INTEGRATE,
     BODY_FORCES,
     BODY_SUM,

@@ -20,6 +20,8 @@ pub struct SolverStats {
     pub max_iterations: [u32; 2],
     /// Largest error a solve stopped at (fraction): [divergence, density].
     pub max_error: [f32; 2],
+    /// The particles alive at the frame's end, and the totals.
+    pub population: crate::Population,
 }
 
 impl SolverStats {
@@ -31,6 +33,11 @@ impl SolverStats {
             iterations: f.iterations,
             max_iterations: f.max_iterations,
             max_error: f.max_error,
+            population: crate::Population {
+                alive: head.population[0],
+                emitted: head.population[2],
+                removed: head.population[3],
+            },
         }
     }
     /// Mean iterations per sub-step: [divergence, density].

@@ -5,7 +5,11 @@
 /// warm start and iterations) of a sub-step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {
-    /// Each particle's cell key (`sph::hash`).
+    /// DFSPH: the emitters' new particles, where they are free
+    /// (`dfsph::emit`); not run while no emitter is open.
+    Emit,
+    /// Each particle's cell key (`sph::hash`); where the fluid flows, the
+    /// particles that left take the key that sorts last.
     Hash,
     /// The radix sort of (key, particle) pairs by key.
     Sort,
@@ -48,10 +52,11 @@ impl Stage {
         Stage::Integrate,
     ];
 
-    /// A DFSPH sub-step: the grid as WCSPH's, then neighbour lists, density
+    /// A DFSPH sub-step: the emitters, the grid as WCSPH's, then neighbour lists, density
     /// and α, the divergence solve, viscosity, surface tension, the density
     /// solve, integrate.
-    pub const DFSPH: [Stage; 11] = [
+    pub const DFSPH: [Stage; 12] = [
+        Stage::Emit,
         Stage::Hash,
         Stage::Sort,
         Stage::Ranges,
@@ -68,6 +73,7 @@ impl Stage {
     /// The timing label (the panel's and the stats' stage name).
     pub const fn label(self) -> &'static str {
         match self {
+            Stage::Emit => "emit",
             Stage::Hash => "hash",
             Stage::Sort => "sort",
             Stage::Ranges => "ranges",
@@ -103,4 +109,4 @@ const fn labels<const N: usize>(stages: [Stage; N]) -> [&'static str; N] {
 /// The labels of [`Stage::WCSPH`], in order.
 pub const STAGES: [&str; 7] = labels(Stage::WCSPH);
 /// The labels of [`Stage::DFSPH`], in order.
-pub const DFSPH_STAGES: [&str; 11] = labels(Stage::DFSPH);
+pub const DFSPH_STAGES: [&str; 12] = labels(Stage::DFSPH);

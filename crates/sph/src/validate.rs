@@ -102,6 +102,60 @@ pub(crate) fn validate_forces(forces: &[Vec3], expected: usize) -> Result<(), Fl
     }
 }
 
+/// The fluid's capacity: `max_particles`, or the particles given.
+pub(crate) fn capacity(params: &FluidParams, count: usize) -> Result<usize, FluidError> {
+    let max = params.max_particles as usize;
+    if max == 0 {
+        return Ok(count);
+    }
+    if max < count {
+        return Err(FluidError::InvalidParameter {
+            name: "max_particles",
+            value: format!("{max} (the fluid starts with {count})"),
+            allowed: "0 (as many as it starts with) or at least the starting count",
+        });
+    }
+    if params.solver != Solver::Dfsph && max > count {
+        return Err(FluidError::InvalidParameter {
+            name: "max_particles",
+            value: max.to_string(),
+            allowed: "0 or the starting count with solver Wcsph (particles come and go in the DFSPH solver)",
+        });
+    }
+    Ok(max)
+}
+
+/// Whether a fluid of `count` particles with `params` flows from the start
+/// (room to grow, or an open face).
+pub(crate) fn flows(params: &FluidParams, count: usize) -> bool {
+    params.solver == Solver::Dfsph
+        && (params.max_particles as usize > count || !params.open.is_empty())
+}
+
+/// Colliders and sinks share one uniform array.
+pub(crate) fn validate_collider_room(colliders: usize, sinks: usize) -> Result<(), FluidError> {
+    if colliders + sinks > MAX_COLLIDERS {
+        return Err(FluidError::TooManyColliders {
+            count: colliders + sinks,
+            max: MAX_COLLIDERS,
+        });
+    }
+    Ok(())
+}
+
+/// External forces address particles by slot, which a flowing fluid
+/// reorders every sub-step: only clearing them is allowed there.
+pub(crate) fn validate_forces_still(flowing: bool, forces: &[Vec3]) -> Result<(), FluidError> {
+    if flowing && !forces.is_empty() {
+        return Err(FluidError::InvalidParameter {
+            name: "external_forces",
+            value: format!("{} forces", forces.len()),
+            allowed: "none on a fluid that flows (its particles change slots every sub-step)",
+        });
+    }
+    Ok(())
+}
+
 /// The most particles this device can hold.
 pub fn max_particles(limits: &wgpu::Limits) -> usize {
     max_particles_for(limits, Solver::Wcsph)
@@ -154,7 +208,7 @@ pub(crate) fn check_device(
     crate::contract::check_minimum(limits, params.solver)?;
     check_limit(
         "max_storage_buffer_binding_size",
-        4 * (derived.num_cells() as u64 + 1),
+        4 * (derived.num_cells() as u64 + crate::fluid::POPULATION_WORDS as u64),
         limits.max_storage_buffer_binding_size,
     )?;
     if params.solver == Solver::Dfsph {

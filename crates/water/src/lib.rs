@@ -31,7 +31,7 @@
 //! let mut water = WaterRenderer::new(device, queue, &config);
 //! // each frame, after the opaque scene was drawn and its colour copied:
 //! let scene = SceneTextures { color: scene_copy, depth };
-//! let particles = Particles { positions, velocities, count };
+//! let particles = Particles { positions, velocities, count, live: None };
 //! water.prepare(device, queue, encoder, &WaterView::new(view, proj), (1280, 720),
 //!               WaterStyle::water(0.02, 1000.0), particles, scene);
 //! let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -171,8 +171,15 @@ pub struct Particles<'a> {
     pub positions: &'a wgpu::Buffer,
     /// xyz (m/s), w: pressure (Pa).
     pub velocities: &'a wgpu::Buffer,
-    /// How many to draw.
+    /// How many to draw: all of them, or where `live` is given, at most
+    /// the buffers' slots.
     pub count: u32,
+    /// Where the living count lies on the GPU (Onde's
+    /// `Fluid::count_buffer()`: a buffer and a byte offset): the splats are
+    /// then an indirect draw of that many, copied each frame, so a fluid
+    /// whose particles come and go is drawn without a read-back. `None`:
+    /// draw `count`.
+    pub live: Option<(&'a wgpu::Buffer, u64)>,
 }
 
 /// The screen-space water: its pipelines, its textures (made at the first
@@ -186,6 +193,8 @@ pub struct WaterRenderer {
     /// cannot load from (they find nothing in front; see [`composed_for`]).
     depth_stand_in: Option<wgpu::TextureView>,
     timer: Option<PassTimer>,
+    /// The splats' indirect draw, where the living count is on the GPU.
+    splats: onde_gpu::IndirectInstances,
     /// The surface's resolution relative to the frame's (0.25–1).
     pub scale: f32,
     /// Beer-Lambert coefficients per channel (1/m).
@@ -217,6 +226,7 @@ impl WaterRenderer {
             targets: None,
             depth_stand_in,
             timer: PassTimer::new(device, queue, PREPASSES.len(), "water timestamps"),
+            splats: onde_gpu::IndirectInstances::new(device, "water splats", 6),
             scale: config.scale,
             absorption: Vec3::from(ABSORPTION),
             debug: SurfaceDebug::None,

@@ -101,6 +101,9 @@ impl WaterRenderer {
         let timer = self.timer.as_mut().filter(|t| t.can_time());
         let writes = |i| timer.as_ref().map(|t| t.render_writes(i));
         let clear = wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT);
+        if let Some((count, at)) = particles.live {
+            self.splats.copy_count(encoder, count, at);
+        }
         let splats = [
             (&p.splat_depth, &t.surface[0], Some(&t.depth)),
             (&p.splat_thickness, &t.thickness, None),
@@ -127,7 +130,10 @@ impl WaterRenderer {
             pass.set_bind_group(1, &groups.splat, &[]);
             pass.set_vertex_buffer(0, particles.positions.slice(..));
             pass.set_vertex_buffer(1, particles.velocities.slice(..));
-            pass.draw(0..6, 0..particles.count);
+            match particles.live {
+                Some(_) => self.splats.draw(&mut pass),
+                None => pass.draw(0..6, 0..particles.count),
+            }
         }
         // filter a -> b -> a ..., then the normals of the last
         let filters = (0..FILTER_PASSES).map(|k| (&p.filter, k % 2, &t.surface[1 - k % 2]));

@@ -192,7 +192,8 @@ pub fn draw_water(
     let particles = Particles {
         positions: fluid.positions_buffer(),
         velocities: fluid.velocities_buffer(),
-        count: fluid.len() as u32,
+        count: fluid.capacity() as u32,
+        live: Some(fluid.count_buffer()),
     };
     let water_view = WaterView::new(mat_to_onde(view_matrix), mat_to_onde(proj));
     match look {
@@ -223,6 +224,7 @@ pub fn draw_water(
                     _pad: [0.0; 2],
                 },
             );
+            water.spheres.copy_count(encoder, fluid.count_buffer());
         }
     }
     let spheres = look == WaterLook::Spheres;
@@ -249,12 +251,7 @@ pub fn draw_water(
         ..Default::default()
     });
     if spheres {
-        water.spheres.draw(
-            &mut pass,
-            particles.positions,
-            particles.velocities,
-            particles.count,
-        );
+        water.spheres.draw(&mut pass, particles.positions, particles.velocities);
     } else {
         let foam = fluid
             .foam_buffers()
@@ -262,6 +259,7 @@ pub fn draw_water(
                 positions,
                 velocities,
                 count,
+                live: None,
             });
         water.renderer.draw(&mut pass, foam);
     }

@@ -24,6 +24,8 @@ pub struct SpheresUniform {
 pub struct Spheres {
     pipeline: wgpu::RenderPipeline,
     uniform: UniformBlock<SpheresUniform>,
+    /// One impostor per living particle, counted on the GPU.
+    instances: onde_gpu::IndirectInstances,
 }
 
 impl Spheres {
@@ -49,24 +51,34 @@ impl Spheres {
                 samples: 1,
             },
         );
-        Self { pipeline, uniform }
+        Self {
+            pipeline,
+            uniform,
+            instances: onde_gpu::IndirectInstances::new(device, "onde_bevy::spheres", 6),
+        }
     }
 
     pub fn write(&self, queue: &wgpu::Queue, value: &SpheresUniform) {
         self.uniform.write(queue, value);
     }
 
+    /// Takes the frame's living count (`Fluid::count_buffer`), before the
+    /// pass that draws.
+    pub fn copy_count(&self, encoder: &mut wgpu::CommandEncoder, (count, at): (&wgpu::Buffer, u64)) {
+        self.instances.copy_count(encoder, count, at);
+    }
+
+    /// Draws the living particles (the last [`Spheres::copy_count`]).
     pub fn draw(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         positions: &wgpu::Buffer,
         velocities: &wgpu::Buffer,
-        count: u32,
     ) {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.uniform.group, &[]);
         pass.set_vertex_buffer(0, positions.slice(..));
         pass.set_vertex_buffer(1, velocities.slice(..));
-        pass.draw(0..6, 0..count);
+        self.instances.draw(pass);
     }
 }

@@ -307,6 +307,9 @@ impl FluidHook for SphHook {
         }
         self.apply_foam();
         self.step(encoder, &mut *frame.scene, frame.dt, frame.interaction);
+        if let (Some(fluid), Some(spheres)) = (&self.fluid, &self.spheres) {
+            spheres.copy_count(encoder, fluid.count_buffer());
+        }
     }
 
     fn as_any(&self) -> Option<&dyn std::any::Any> {
@@ -380,7 +383,6 @@ impl Layers for SphHook {
             ctx.camera_bind_group,
             fluid.positions_buffer(),
             fluid.velocities_buffer(),
-            fluid.len() as u32,
         );
     }
 
@@ -415,7 +417,8 @@ impl Layers for SphHook {
         let particles = Particles {
             positions: fluid.positions_buffer(),
             velocities: fluid.velocities_buffer(),
-            count: fluid.len() as u32,
+            count: fluid.capacity() as u32,
+            live: Some(fluid.count_buffer()),
         };
         let scene = SceneTextures {
             color: backdrop.color,
@@ -433,6 +436,7 @@ impl Layers for SphHook {
                 positions,
                 velocities,
                 count,
+                live: None,
             });
             surface.draw(pass, foam);
         }

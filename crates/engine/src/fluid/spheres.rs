@@ -22,6 +22,8 @@ pub struct FluidStyle {
 pub struct SpheresRenderer {
     pipeline: wgpu::RenderPipeline,
     style: UniformBlock<FluidStyle>,
+    /// One impostor per living particle, counted on the GPU.
+    instances: onde_gpu::IndirectInstances,
 }
 
 impl SpheresRenderer {
@@ -54,28 +56,42 @@ impl SpheresRenderer {
                 samples: sample_count,
             },
         );
-        Self { pipeline, style }
+        Self {
+            pipeline,
+            style,
+            instances: onde_gpu::IndirectInstances::new(device, "render::particles instances", 6),
+        }
+    }
+
+    /// Takes this frame's living count (`Fluid::count_buffer`); record
+    /// after the fluid's step, before the pass that draws.
+    pub fn copy_count(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        (count, at): (&wgpu::Buffer, u64),
+    ) {
+        self.instances.copy_count(encoder, count, at);
     }
 
     pub fn set_style(&self, queue: &wgpu::Queue, style: FluidStyle) {
         self.style.write(queue, &style);
     }
 
-    /// Draws `count` particles from the simulation's buffers; the camera
-    /// bind group is the engine's group 0.
+    /// Draws the living particles (the count of the last
+    /// [`SpheresRenderer::copy_count`]) from the simulation's buffers; the
+    /// camera bind group is the engine's group 0.
     pub fn draw(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         camera: &wgpu::BindGroup,
         positions: &wgpu::Buffer,
         velocities: &wgpu::Buffer,
-        count: u32,
     ) {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, camera, &[]);
         pass.set_bind_group(1, &self.style.group, &[]);
         pass.set_vertex_buffer(0, positions.slice(..));
         pass.set_vertex_buffer(1, velocities.slice(..));
-        pass.draw(0..6, 0..count);
+        self.instances.draw(pass);
     }
 }

@@ -22,6 +22,7 @@ struct SolverCtl {
 struct Solver {
     frame: FrameStats,
     ctl: array<SolverCtl, 2>,
+    population: vec4<u32>,          // copied from cell_start's tail at the frame's end
     partials: array<vec2<f32>>,     // per workgroup of an error pass: error sum, largest error
 }
 

@@ -1,6 +1,6 @@
 // dfsph::integrate — positions from the solved velocities, the speed cap
 // (one spacing per sub-step), the hard constraints, then back to the
-// particle's own slot with its density, its pressure p = kappa rho^2 (both
+// particle's own slot (or, where the fluid flows, to its sorted slot) with its density, its pressure p = kappa rho^2 (both
 // solves' kappa: the pressure that acted in this sub-step), and both solves' kappa for the next warm start. The
 // frame's largest speed is reduced here for the next frame's time step.
 
@@ -14,8 +14,10 @@ fn main(
 ) {
     let i = particle_index(gid, nwg);
     var speed = 0.0;
-    if i < params.num_particles {
-        let id = order[i];
+    if i < alive() {
+        // a fluid that flows keeps its particles in sorted order, the
+        // living first (sph::hash); else each goes back to its own slot
+        let id = select(order[i], i, steer.compact != 0u);
         var v = sorted_vel[i].xyz;
         let s = length(v);
         if s > params.max_speed {

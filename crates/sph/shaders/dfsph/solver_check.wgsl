@@ -31,7 +31,7 @@ fn main(@builtin(local_invocation_index) lid: u32) {
     if lid != 0u || solver.ctl[SOLVER].done != 0u {
         return;
     }
-    let err = sums[0].x / f32(params.num_particles);
+    let err = sums[0].x / f32(max(alive(), 1u));
     let tol = select(params.divergence_tolerance, params.density_tolerance, SOLVER == 1u);
     let iterations = solver.ctl[SOLVER].iterations;
     solver.ctl[SOLVER].error = err;

@@ -23,7 +23,7 @@ fn main(
 ) {
     let i = particle_index(gid, nwg);
     var err = 0.0;
-    if i < params.num_particles {
+    if i < alive() {
         let dt = params.dt;
         let rate = compression_rate(i);
         let alpha = sorted_solver[i].x;

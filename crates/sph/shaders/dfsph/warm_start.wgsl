@@ -18,7 +18,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         args[4u * SOLVER + 1u] = (groups + x - 1u) / x;
         args[4u * SOLVER + 2u] = 1u;
     }
-    if i >= params.num_particles {
+    if i >= alive() {
         return;
     }
     let p = sorted_pos[i].xyz;

@@ -66,7 +66,7 @@ fn main(
     let reach = 4.0 * params.h;
     var impulse = vec3<f32>(0.0);
     var angular = vec3<f32>(0.0);
-    let n = steer.num_particles;
+    let n = alive();
     for (var i = wid.x * 64u + lid; i < n; i += BODY_GROUPS * 64u) {
         let p = sorted_pos[i].xyz;
         if collider_surface(colliders[b], p).dist > reach {

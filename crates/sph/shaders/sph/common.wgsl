@@ -37,7 +37,15 @@ struct SimParams {
     alpha_denom_floor: f32, // DFSPH: the least denominator of alpha (DerivedParams)
     cohesion: f32,          // Akinci's gamma (DerivedParams::cohesion), 0: no surface tension
     adhesion: f32,          // Akinci's beta against plane walls, 0: no adhesion
-    _pad0: u32,
+    num_sinks: u32,         // sink boxes, in colliders[] after the num_colliders solids
+    wall_min: vec3<f32>,    // the container's planes as walls: an open face lies far out
+    emit_first: u32,        // this sub-step's emitter points in sph::emit's candidates
+    wall_max: vec3<f32>,
+    emit_count: u32,
+    compact: u32,           // 1: dead slots sort last, integrate writes sorted order
+    _pad1: u32,
+    _pad2: u32,
+    _pad3: u32,
 }
 
 struct Collider {
@@ -103,6 +111,17 @@ fn cell_key(c: vec3<i32>) -> u32 {
 // `steer`, since it ends the search loops.
 fn cell_reach() -> i32 {
     return i32(round(2.0 * steer.h / steer.cell_size));
+}
+
+// Particles alive in this sub-step's sorted order: the dead and the unused
+// slots take key num_cells, so the sort puts them last and the ranges'
+// first slot of that key is their count (cell_start's tail, sph::ranges).
+fn num_cells() -> u32 {
+    return params.grid_dims.x * params.grid_dims.y * params.grid_dims.z;
+}
+
+fn alive() -> u32 {
+    return cell_start[num_cells()];
 }
 
 // Runs of cells a search walks: (2 reach + 1)^2.
@@ -360,8 +379,8 @@ fn wall_density_fraction(p: vec3<f32>) -> f32 {
         return wall_sum_fraction(p);
     }
     let h = params.h;
-    let lo = (p - params.box_min) / h;
-    let hi = (params.box_max - p) / h;
+    let lo = (p - params.wall_min) / h;
+    let hi = (params.wall_max - p) / h;
     var empty = (1.0 - wall_phi(lo.x)) * (1.0 - wall_phi(lo.y)) * (1.0 - wall_phi(lo.z))
               * (1.0 - wall_phi(hi.x)) * (1.0 - wall_phi(hi.y)) * (1.0 - wall_phi(hi.z));
     let num_colliders = steer.num_colliders;
@@ -386,8 +405,8 @@ fn wall_density_gradient(p: vec3<f32>) -> vec3<f32> {
 // The seed's sum, sum_k phi_k, and its gradient (WCSPH).
 fn wall_sum_fraction(p: vec3<f32>) -> f32 {
     let h = params.h;
-    let lo = (p - params.box_min) / h;
-    let hi = (params.box_max - p) / h;
+    let lo = (p - params.wall_min) / h;
+    let hi = (params.wall_max - p) / h;
     var phi = wall_phi(lo.x) + wall_phi(lo.y) + wall_phi(lo.z)
             + wall_phi(hi.x) + wall_phi(hi.y) + wall_phi(hi.z);
     let num_colliders = steer.num_colliders;
@@ -403,8 +422,8 @@ fn wall_sum_fraction(p: vec3<f32>) -> f32 {
 
 fn wall_sum_gradient(p: vec3<f32>) -> vec3<f32> {
     let h = params.h;
-    let lo = (p - params.box_min) / h;
-    let hi = (params.box_max - p) / h;
+    let lo = (p - params.wall_min) / h;
+    let hi = (params.wall_max - p) / h;
     let k = 2.0 / h;
     var g = k * vec3<f32>(wall_g(hi.x) - wall_g(lo.x), wall_g(hi.y) - wall_g(lo.y), wall_g(hi.z) - wall_g(lo.z));
     let num_colliders = steer.num_colliders;
@@ -436,8 +455,8 @@ struct WallTerms {
 
 fn wall_terms(p: vec3<f32>) -> WallTerms {
     let h = params.h;
-    let lo = (p - params.box_min) / h;
-    let hi = (params.box_max - p) / h;
+    let lo = (p - params.wall_min) / h;
+    let hi = (params.wall_max - p) / h;
     let k = 2.0 / h;
     var empty = 1.0;
     var sum = vec3<f32>(0.0);
@@ -529,14 +548,14 @@ fn constrain_watching(p_in: vec3<f32>, v_in: vec3<f32>, watched: u32) -> Constra
         }
     }
     for (var k = 0; k < 3; k++) {
-        if p[k] < params.box_min[k] {
-            p[k] = params.box_min[k];
+        if p[k] < params.wall_min[k] {
+            p[k] = params.wall_min[k];
             var n = vec3<f32>(0.0);
             n[k] = 1.0;
             v = collide(v, n, vec3<f32>(0.0));
         }
-        if p[k] > params.box_max[k] {
-            p[k] = params.box_max[k];
+        if p[k] > params.wall_max[k] {
+            p[k] = params.wall_max[k];
             var n = vec3<f32>(0.0);
             n[k] = -1.0;
             v = collide(v, n, vec3<f32>(0.0));
@@ -573,8 +592,8 @@ fn collider_adhesion(c: Collider, p: vec3<f32>) -> vec3<f32> {
 fn wall_adhesion(p: vec3<f32>) -> vec3<f32> {
     let reach = 2.0 * params.h;
     let k = params.adhesion * params.rest_density;
-    let lo = p - params.box_min;
-    let hi = params.box_max - p;
+    let lo = p - params.wall_min;
+    let hi = params.wall_max - p;
     var a = vec3<f32>(0.0);
     for (var axis = 0; axis < 3; axis++) {
         var n = vec3<f32>(0.0);

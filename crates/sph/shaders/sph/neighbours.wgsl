@@ -6,7 +6,7 @@
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = particle_index(gid, nwg);
     let n = params.num_particles;
-    if i >= n {
+    if i >= alive() {
         return;
     }
     let p = sorted_pos[i].xyz;

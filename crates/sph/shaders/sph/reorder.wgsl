@@ -4,7 +4,7 @@
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = particle_index(gid, nwg);
-    if i >= params.num_particles {
+    if i >= alive() {
         return;
     }
     let src = order[i];

@@ -75,7 +75,7 @@ pub fn body_impulses(
             let c = &colliders[b];
             let center = v3(c.prev_center).lerp(v3(c.center), sp.substep_alpha);
             let mut out = BodyImpulse::default();
-            for i in 0..sp.num_particles as usize {
+            for i in 0..input.pos.len() {
                 let p = input.pos[i];
                 if collider_surface(sp, c, p).0 > 4.0 * sp.h {
                     continue;

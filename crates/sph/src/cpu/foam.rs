@@ -141,7 +141,7 @@ pub fn foam_frame(
     for (p, v) in pos.iter_mut().zip(vel.iter_mut()) {
         (*p, *v) = advect(f, fp, *p, *v);
     }
-    for i in 0..f.sp.num_particles as usize {
+    for i in 0..f.sorted_pos.len() {
         for (p, v) in spawn(f, fp, i) {
             let slot = (*head % fp.capacity) as usize;
             pos[slot] = p;

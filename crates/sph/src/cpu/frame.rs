@@ -47,7 +47,9 @@ impl CpuFluid {
     /// [`crate::Fluid::substep_bound`] gives it.
     pub fn substep_bound(&self, dt: f32) -> f32 {
         let push = self.pointer.map_or(0.0, |p| p.strength);
-        self.derived.substep_bound(self.v_max, push, dt)
+        // new water leaves the nozzles at their speed
+        let v_max = self.v_max.max(self.runs.max_speed());
+        self.derived.substep_bound(v_max, push, dt)
     }
 
     /// Sub-steps and their length for a frame of `dt`, as
@@ -84,6 +86,10 @@ impl CpuFluid {
             return StepReport::default();
         }
         let gpu: Vec<GpuCollider> = self.colliders.iter().map(GpuCollider::from).collect();
+        let sinks: Vec<GpuCollider> = self.sinks.iter().map(GpuCollider::sink).collect();
+        let frame = self
+            .runs
+            .plan_frame(self.time, count, sub_dt, &mut self.grid_ready);
         let bodies = num_bodies(&self.colliders);
         let mut impulses = vec![BodyImpulse::default(); bodies];
         let mut stats = SolverStats::default();
@@ -94,11 +100,16 @@ impl CpuFluid {
             let mut sp = SimParams::new(
                 &self.params,
                 &self.derived,
-                self.pos.len() as u32,
-                gpu.len() as u32,
+                self.capacity as u32,
+                self.colliders.len() as u32,
                 bodies as u32,
                 self.pointer,
             );
+            sp.compact = self.flowing as u32;
+            sp.num_sinks = self.sinks.len() as u32;
+            let (first, n) = frame.spans[s as usize];
+            (sp.emit_first, sp.emit_count) = (first, n);
+            let points = &frame.points[first as usize..(first + n) as usize];
             sp.dt = sub_dt;
             sp.max_speed = self.derived.speed_cap(sub_dt);
             sp.substep_alpha = (s + 1) as f32 / count as f32;
@@ -107,7 +118,7 @@ impl CpuFluid {
             match self.params.solver {
                 Solver::Wcsph => self.substep(&sp, &gpu),
                 Solver::Dfsph => {
-                    self.dfsph_substep(&sp, &gpu);
+                    self.dfsph_substep(&sp, &gpu, &sinks, points);
                     stats.substeps += 1;
                     for (k, r) in self.stages.solves.iter().enumerate() {
                         stats.iterations[k] += r.iterations;
@@ -129,6 +140,7 @@ impl CpuFluid {
         }
         if self.params.solver == Solver::Dfsph {
             self.v_max = stats.max_speed;
+            stats.population = self.population;
             self.stats = Some(stats);
         }
         for c in &mut self.colliders {
@@ -159,23 +171,25 @@ impl CpuFluid {
         if count == 0 || self.pos.is_empty() {
             return;
         }
-        let (sp, still) = crate::relaxation::relax_setup(
+        let (mut sp, still) = crate::relaxation::relax_setup(
             &self.params,
             &self.derived,
-            self.pos.len() as u32,
+            self.capacity as u32,
             &self.colliders,
         );
+        sp.compact = self.flowing as u32;
         self.ext.fill(Vec3::ZERO);
         for s in 0..count {
             match self.params.solver {
                 Solver::Wcsph => self.substep(&sp, &still),
-                Solver::Dfsph => self.dfsph_substep(&sp, &still),
+                Solver::Dfsph => self.dfsph_substep(&sp, &still, &[], &[]),
             }
             if (s + 1) % coast == 0 || s + 1 == count {
                 self.vel.fill(Vec4::ZERO);
                 self.warm.fill([0.0; 2]);
             }
         }
+        self.grid_ready = true;
     }
 
     /// What the coupled colliders received over the last frame (exact: the
@@ -247,7 +261,7 @@ impl CpuFluid {
             .par_iter_mut()
             .zip(foam.vel.par_iter_mut())
             .for_each(|(p, v)| (*p, *v) = advect(&fluid, &fp, *p, *v));
-        let born: Vec<Vec<(Vec4, Vec4)>> = (0..self.pos.len())
+        let born: Vec<Vec<(Vec4, Vec4)>> = (0..st.sorted_pos.len())
             .into_par_iter()
             .map(|i| spawn(&fluid, &fp, i))
             .collect();

@@ -8,11 +8,12 @@ use glam::{Vec3, Vec4};
 
 use self::dfsph::{Lists, SolveReport};
 use self::frame::CpuFoam;
+use crate::flow::EmitterRuns;
 use crate::gpu_types::SimParams;
 use crate::validate::{validate_colliders, validate_forces, validate_particles, validate_pointer};
 use crate::{
-    BodyForces, Collider, DerivedParams, FluidError, FluidParams, Particle, ParticleState, Pointer,
-    SolverStats,
+    Aabb, BodyForces, Collider, DerivedParams, FluidError, FluidParams, Particle, ParticleState,
+    Pointer, Population, SolverStats,
 };
 
 /// The internal arrays of the last sub-step, as [`crate::DebugState`] has them.
@@ -96,6 +97,15 @@ pub struct CpuFluid {
     last_sp: Option<SimParams>,
     /// Arrays of the last sub-step.
     pub stages: CpuStages,
+    /// The most particles it holds.
+    capacity: usize,
+    /// Particles may come and go (see [`crate::Fluid::flows`]).
+    flowing: bool,
+    runs: EmitterRuns,
+    sinks: Vec<Aabb>,
+    /// Whether a sub-step has built the grid the emitters test against.
+    grid_ready: bool,
+    population: Population,
 }
 
 impl CpuFluid {
@@ -104,7 +114,17 @@ impl CpuFluid {
     pub fn new(params: FluidParams, particles: &[Particle]) -> Result<Self, FluidError> {
         let derived = params.derive()?;
         validate_particles(&params, particles)?;
+        let capacity = crate::validate::capacity(&params, particles.len())?;
         Ok(Self {
+            capacity,
+            flowing: crate::validate::flows(&params, particles.len()),
+            runs: EmitterRuns::default(),
+            sinks: Vec::new(),
+            grid_ready: false,
+            population: Population {
+                alive: particles.len() as u32,
+                ..Population::default()
+            },
             params,
             derived,
             pos: particles.iter().map(|p| p.position.extend(0.0)).collect(),
@@ -164,6 +184,7 @@ impl CpuFluid {
     /// checks them.
     pub fn set_colliders(&mut self, colliders: &[Collider]) -> Result<(), FluidError> {
         validate_colliders(colliders)?;
+        crate::validate::validate_collider_room(colliders.len(), self.sinks.len())?;
         self.colliders = colliders.to_vec();
         Ok(())
     }
@@ -178,6 +199,7 @@ impl CpuFluid {
     /// One force per particle (N), in input order, kept until replaced;
     /// an empty slice clears them.
     pub fn set_external_forces(&mut self, forces: &[Vec3]) -> Result<(), FluidError> {
+        crate::validate::validate_forces_still(self.flowing, forces)?;
         validate_forces(forces, self.pos.len())?;
         if forces.is_empty() {
             self.ext.fill(Vec3::ZERO);
@@ -210,6 +232,7 @@ impl CpuFluid {
 
 #[cfg_attr(not(feature = "internals"), allow(dead_code))]
 mod bodies;
+mod flow;
 mod frame;
 mod substep;
 internal! { mod dfsph; }

@@ -117,7 +117,7 @@ pub fn constrain_watching(
             v = after;
         }
     }
-    let (lo, hi) = (v3(sp.box_min), v3(sp.box_max));
+    let (lo, hi) = (v3(sp.wall_min), v3(sp.wall_max));
     for k in 0..3 {
         if p[k] < lo[k] {
             p[k] = lo[k];

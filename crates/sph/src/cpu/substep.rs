@@ -7,10 +7,12 @@ use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::dfsph::{self, Pass};
+use super::flow::hash_flowing;
 use super::grid::{Grid, counting_sort, gather, hash};
 use super::passes::{density, forces, integrate};
 use super::{CpuFluid, CpuStages};
 use crate::Stage;
+use crate::flow::Candidate;
 use crate::gpu_types::{GpuCollider, MAX_NEIGHBOURS, SimParams};
 
 /// Wall-clock milliseconds per stage, lap by lap.
@@ -38,16 +40,39 @@ impl Clock {
 }
 
 impl CpuFluid {
-    /// The DFSPH sub-step in the GPU's order: hash → sort → ranges →
+    /// The DFSPH sub-step in the GPU's order: emit (`points`, where free) →
+    /// hash (`sinks` remove) → sort → ranges →
     /// reorder → neighbours → density (ρ, α) → divergence solve → viscosity
     /// → surface tension (where σ > 0) → density solve → integrate.
-    pub fn dfsph_substep(&mut self, sp: &SimParams, colliders: &[GpuCollider]) {
+    pub(crate) fn dfsph_substep(
+        &mut self,
+        sp: &SimParams,
+        colliders: &[GpuCollider],
+        sinks: &[GpuCollider],
+        points: &[Candidate],
+    ) {
         let order_of = &Stage::DFSPH;
         let mut clock = Clock::new(order_of.len());
-        let keys = hash(sp, &self.pos);
+        self.emit(sp, colliders, points);
+        clock.lap(order_of, Stage::Emit);
+        let flowing = sp.compact != 0;
+        let keys = if flowing {
+            hash_flowing(sp, sinks, &self.pos)
+        } else {
+            hash(sp, &self.pos)
+        };
         clock.lap(order_of, Stage::Hash);
-        // the ranges come with the counting sort: its time is the sort's
-        let (keys, order, start) = counting_sort(&keys, sp.grid_dims.iter().product());
+        // the ranges come with the counting sort: its time is the sort's;
+        // where the fluid flows, the leavers' key num_cells sorts last
+        let nc: u32 = sp.grid_dims.iter().product();
+        let (mut keys, mut order, mut start) = counting_sort(&keys, nc + flowing as u32);
+        if flowing {
+            let (before, alive) = (self.pos.len(), start[nc as usize] as usize);
+            keys.truncate(alive);
+            order.truncate(alive);
+            start.truncate(nc as usize + 1);
+            self.count_removed(before, alive);
+        }
         clock.lap(order_of, Stage::Sort);
         let pos = gather(&order, &self.pos);
         let mut vel: Vec<Vec3> = order
@@ -81,12 +106,21 @@ impl CpuFluid {
         let (kappa_dens, dens) = pass.solve(1, &mut vel, &accel, &state, &alpha, &warm);
         clock.lap(order_of, Stage::Pressure);
         // the constraints in parallel, then each slot back to its particle
+        // (where the fluid flows, to its sorted slot: the living first)
         let moved: Vec<(Vec3, Vec3)> = (0..pos.len())
             .into_par_iter()
             .map(|i| dfsph::integrate(sp, colliders, pos[i].truncate(), vel[i]))
             .collect();
+        if flowing {
+            let alive = order.len();
+            self.pos.truncate(alive);
+            self.vel.truncate(alive);
+            self.warm.truncate(alive);
+            self.ext.clear();
+            self.ext.resize(alive, Vec3::ZERO);
+        }
         for (i, (&id, (p, v))) in order.iter().zip(moved).enumerate() {
-            let id = id as usize;
+            let id = if flowing { i } else { id as usize };
             let rho = state[i][0];
             let pressure = (kappa_div[i] + kappa_dens[i]) * rho * rho;
             state[i][1] = pressure;

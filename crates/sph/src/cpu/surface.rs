@@ -65,7 +65,7 @@ pub fn wall_adhesion(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3
     }
     let reach = 2.0 * sp.h;
     let pull = |d: f32| sp.adhesion * sp.rest_density * kernel::wall_adhesion(d.max(0.0), reach);
-    let (lo, hi) = (p - v3(sp.box_min), v3(sp.box_max) - p);
+    let (lo, hi) = (p - v3(sp.wall_min), v3(sp.wall_max) - p);
     let mut a = Vec3::ZERO;
     for axis in 0..3 {
         a += (pull(hi[axis]) - pull(lo[axis])) * Vec3::AXES[axis];

@@ -57,8 +57,8 @@ pub fn wall_density_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3)
     if sp.wall_union == 0 {
         return wall_sum_fraction(sp, colliders, p);
     }
-    let lo = (p - v3(sp.box_min)) / sp.h;
-    let hi = (v3(sp.box_max) - p) / sp.h;
+    let lo = (p - v3(sp.wall_min)) / sp.h;
+    let hi = (v3(sp.wall_max) - p) / sp.h;
     let mut empty: f32 = (0..3)
         .map(|k| (1.0 - kernel::wall_phi(lo[k])) * (1.0 - kernel::wall_phi(hi[k])))
         .product();
@@ -78,8 +78,8 @@ pub fn wall_density_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3)
 
 /// `wall_sum_fraction`: the seed's Σ φ_k.
 pub fn wall_sum_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> f32 {
-    let lo = (p - v3(sp.box_min)) / sp.h;
-    let hi = (v3(sp.box_max) - p) / sp.h;
+    let lo = (p - v3(sp.wall_min)) / sp.h;
+    let hi = (v3(sp.wall_max) - p) / sp.h;
     let mut phi: f32 = (0..3)
         .map(|k| kernel::wall_phi(lo[k]) + kernel::wall_phi(hi[k]))
         .sum();
@@ -91,8 +91,8 @@ pub fn wall_sum_fraction(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> 
 
 /// `wall_sum_gradient`: the gradient of [`wall_sum_fraction`].
 pub fn wall_sum_gradient(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> Vec3 {
-    let lo = (p - v3(sp.box_min)) / sp.h;
-    let hi = (v3(sp.box_max) - p) / sp.h;
+    let lo = (p - v3(sp.wall_min)) / sp.h;
+    let hi = (v3(sp.wall_max) - p) / sp.h;
     let k = 2.0 / sp.h;
     let mut g = k * Vec3::new(
         kernel::wall_g(hi.x) - kernel::wall_g(lo.x),
@@ -125,8 +125,8 @@ pub struct WallTerms {
 /// weighted by each wall's velocity, its volume fraction and the squeeze,
 /// in one pass over the walls.
 pub fn wall_terms(sp: &SimParams, colliders: &[GpuCollider], p: Vec3) -> WallTerms {
-    let lo = (p - v3(sp.box_min)) / sp.h;
-    let hi = (v3(sp.box_max) - p) / sp.h;
+    let lo = (p - v3(sp.wall_min)) / sp.h;
+    let hi = (v3(sp.wall_max) - p) / sp.h;
     let k = 2.0 / sp.h;
     let mut empty = 1.0;
     let mut sum = Vec3::ZERO;

@@ -14,6 +14,9 @@ use crate::{DerivedParams, MAX_SUBSTEPS, Particle};
 /// Bytes between the sub-steps' uniform blocks (the dynamic-offset
 /// alignment every adapter guarantees).
 pub(crate) const SLOT: u64 = 256;
+/// Words of `cell_start` past its `num_cells` ranges' starts: the
+/// population (`sph::ranges`).
+pub(crate) const POPULATION_WORDS: usize = 4;
 /// Threads per workgroup of the particle passes.
 pub(crate) const WG: u32 = 64;
 
@@ -46,11 +49,13 @@ pub(crate) fn vec4s(v: impl Iterator<Item = (Vec3, f32)>) -> Vec<[f32; 4]> {
 }
 
 impl Buffers {
-    /// Buffers for `particles`; `dfsph`: with the solver's full-size state.
+    /// Buffers for `capacity` particles, the first holding `particles`;
+    /// `dfsph`: with the solver's full-size state.
     pub fn new(
         device: &wgpu::Device,
         derived: &DerivedParams,
         particles: &[Particle],
+        capacity: u32,
         dfsph: bool,
     ) -> Self {
         let storage_usage = wgpu::BufferUsages::STORAGE
@@ -73,7 +78,12 @@ impl Buffers {
             })
         };
         let plain = wgpu::BufferUsages::empty();
-        let n = particles.len() as u64;
+        let n = capacity as u64;
+        let padded = |v: Vec<[f32; 4]>| {
+            let mut v = v;
+            v.resize(capacity as usize, [0.0; 4]);
+            v
+        };
         // WCSPH binds 16-byte stand-ins for DFSPH's per-particle state
         let per_particle = |bytes: u64| if dfsph { bytes * n } else { 16 };
         let cells = derived.num_cells() as u64;
@@ -81,11 +91,11 @@ impl Buffers {
             params: layout::params_buffer(device, "sph::params", SLOT * MAX_SUBSTEPS as u64),
             positions: init(
                 "sph::positions",
-                &vec4s(particles.iter().map(|p| (p.position, 0.0))),
+                &padded(vec4s(particles.iter().map(|p| (p.position, 0.0)))),
             ),
             velocities: init(
                 "sph::velocities",
-                &vec4s(particles.iter().map(|p| (p.velocity, 0.0))),
+                &padded(vec4s(particles.iter().map(|p| (p.velocity, 0.0)))),
             ),
             ext_forces: empty("sph::ext_forces", 16 * n, plain),
             keys: empty("sph::keys", 4 * n, plain),
@@ -94,7 +104,17 @@ impl Buffers {
             sorted_vel: empty("sph::sorted_vel", 16 * n, plain),
             sorted_state: empty("sph::sorted_state", 8 * n, plain),
             sorted_accel: empty("sph::sorted_accel", 16 * n, plain),
-            cell_start: empty("sph::cell_start", 4 * (cells + 1), plain),
+            // the ranges, then the population (sph::ranges): the living
+            // count, what sph::emit added since, the emitted and removed totals
+            cell_start: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("sph::cell_start"),
+                contents: bytemuck::cast_slice(&{
+                    let mut v = vec![0u32; cells as usize + POPULATION_WORDS];
+                    v[cells as usize] = particles.len() as u32;
+                    v
+                }),
+                usage: storage_usage,
+            }),
             colliders: bindings::uniform_buffer(device, "sph::colliders", COLLIDERS_BYTES),
             warm: empty("dfsph::warm", per_particle(16), plain),
             sorted_solver: empty("dfsph::sorted_solver", per_particle(16), plain),
@@ -105,6 +125,11 @@ impl Buffers {
             ),
             args: empty("dfsph::args", 32, wgpu::BufferUsages::INDIRECT),
         }
+    }
+
+    /// The living count: `cell_start` and its byte offset.
+    pub fn count_at(&self, derived: &DerivedParams) -> (&wgpu::Buffer, u64) {
+        (&self.cell_start, 4 * derived.num_cells() as u64)
     }
 
     /// The layout and bind group of every pass: the sub-step's uniform block

@@ -36,13 +36,17 @@ pub struct DebugState {
 }
 
 impl Fluid {
-    /// Blocking read-back of every particle, in input order.
+    /// Blocking read-back of every living particle: in input order, or,
+    /// for a fluid that flows ([`Fluid::flows`]), in the grid's order.
     pub fn read_particles(&self) -> Result<Vec<ParticleState>, FluidError> {
         if let Some(cpu) = &self.cpu {
             return Ok(cpu.particles());
         }
-        let pos: Vec<[f32; 4]> = self.read(&self.buffers.positions)?;
-        let vel: Vec<[f32; 4]> = self.read(&self.buffers.velocities)?;
+        let alive = self.read_population()?.alive as usize;
+        let mut pos: Vec<[f32; 4]> = self.read(&self.buffers.positions)?;
+        let mut vel: Vec<[f32; 4]> = self.read(&self.buffers.velocities)?;
+        pos.truncate(alive);
+        vel.truncate(alive);
         Ok(pos
             .iter()
             .zip(&vel)
@@ -66,7 +70,11 @@ impl Fluid {
         Ok(DebugState {
             keys: self.read(&b.keys)?,
             order: self.read(&b.order)?,
-            cell_start: self.read(&b.cell_start)?,
+            cell_start: {
+                let mut v: Vec<u32> = self.read(&b.cell_start)?;
+                v.truncate(self.derived.num_cells() as usize + 1);
+                v
+            },
             sorted_state: self.read(&b.sorted_state)?,
             sorted_accel: self.read(&b.sorted_accel)?,
             neighbours: self.read_lists()?,

@@ -71,6 +71,30 @@ impl Fluid {
         pass.dispatch_workgroups(x, y, 1);
     }
 
+    /// `dfsph::emit` where the sub-step has points (`emits`), else, when
+    /// timed, an empty pass so the stage's timestamps are written.
+    pub(super) fn encode_emit(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        emits: bool,
+        offset: u32,
+        timed: bool,
+    ) {
+        if !emits && !timed {
+            return;
+        }
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(Stage::Emit.label()),
+            timestamp_writes: self.timestamps(timed, Stage::Emit),
+        });
+        if let Some(e) = self.emit.as_ref().filter(|_| emits) {
+            pass.set_pipeline(&e.pipeline);
+            pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
+            pass.set_bind_group(1, &e.group, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+    }
+
     /// Both solvers' grid: hash → sort → ranges → reorder, after which
     /// particles sit in cell order and each cell's range is known.
     fn encode_grid(&self, encoder: &mut wgpu::CommandEncoder, offset: u32, timed: bool) {

@@ -5,6 +5,7 @@
 mod buffers;
 mod debug;
 mod encode;
+mod flow;
 pub(crate) mod gather;
 mod on_cpu;
 mod relax;
@@ -15,6 +16,7 @@ use glam::Vec3;
 use crate::bodies::{BodyCoupling, BodyForces, Inputs};
 use crate::cpu::CpuFluid;
 use crate::dfsph::Dfsph;
+use crate::flow::EmitterRuns;
 use crate::foam::{self, Foam, FoamParams, FoamSettings};
 use crate::shaders::{self, compute_pipeline};
 use crate::sort::{RadixSort, SortBinding};
@@ -23,10 +25,13 @@ use crate::validate::{
     check_device, validate_colliders, validate_forces, validate_particles, validate_pointer,
 };
 use crate::{
-    Collider, DerivedParams, FluidError, FluidParams, Particle, Pointer, Sim, Solver, SolverStats,
+    Aabb, Collider, DerivedParams, FluidError, FluidParams, Particle, Pointer, Population, Sim,
+    Solver, SolverStats,
 };
+pub(crate) use buffers::POPULATION_WORDS;
 use buffers::{Buffers, vec4s};
 pub use debug::DebugState;
+use flow::EmitPass;
 use onde_gpu::PassTimer;
 use onde_gpu::bindings;
 
@@ -61,7 +66,19 @@ pub struct Fluid {
     queue: wgpu::Queue,
     params: FluidParams,
     derived: DerivedParams,
+    /// The capacity: every buffer's particle count and every dispatch's
+    /// thread count (the passes stop at the living count on the GPU).
     n: u32,
+    /// Particles may come and go ([`Fluid::flows`]).
+    flowing: bool,
+    /// The emitters' schedule (the CPU backend keeps its own).
+    runs: EmitterRuns,
+    sinks: Vec<Aabb>,
+    /// Whether a sub-step has built the grid `dfsph::emit` tests against.
+    grid_ready: bool,
+    initial_population: Population,
+    /// DFSPH: `dfsph::emit` and the frame's points.
+    emit: Option<EmitPass>,
     buffers: Buffers,
     pipelines: Pipelines,
     bind_group: wgpu::BindGroup,
@@ -114,10 +131,12 @@ impl Fluid {
         };
         let derived = params.derive()?;
         validate_particles(&params, particles)?;
-        check_device(&device.limits(), &params, &derived, particles.len())?;
-        let n = particles.len() as u32;
+        let capacity = crate::validate::capacity(&params, particles.len())?;
+        check_device(&device.limits(), &params, &derived, capacity)?;
+        let n = capacity as u32;
         let df = params.solver == Solver::Dfsph;
-        let buffers = Buffers::new(device, &derived, particles, df);
+        let flowing = crate::validate::flows(&params, particles.len());
+        let buffers = Buffers::new(device, &derived, particles, n, df);
         let (layout, bind_group) = buffers.bind(device);
         let pipeline_layout = bindings::pipeline_layout(device, "sph", &[&layout]);
         let pipe = |k| compute_pipeline(device, &pipeline_layout, k);
@@ -129,7 +148,8 @@ impl Fluid {
             forces: pipe(&shaders::FORCES),
             integrate: pipe(&shaders::INTEGRATE),
         };
-        let dfsph = df.then(|| Dfsph::new(device, &layout, &buffers.args, &params, particles));
+        let dfsph = df.then(|| Dfsph::new(device, &layout, &buffers.args, &params, particles, n));
+        let emit = df.then(|| EmitPass::new(device, &layout));
         let bodies = BodyCoupling::new(
             device,
             params.solver,
@@ -141,11 +161,12 @@ impl Fluid {
                 sorted_vel: &buffers.sorted_vel,
                 sorted_state: &buffers.sorted_state,
                 sorted_accel: &buffers.sorted_accel,
+                cell_start: &buffers.cell_start,
                 colliders: &buffers.colliders,
             },
         );
         let mut sort = RadixSort::new(device, n);
-        sort.prepare(queue, n, derived.key_bits());
+        sort.prepare(queue, n, derived.key_bits(flowing));
         let sort_binding = sort.bind(device, &buffers.keys, &buffers.order);
         Ok(Self {
             device: device.clone(),
@@ -153,6 +174,15 @@ impl Fluid {
             params,
             derived,
             n,
+            flowing,
+            runs: EmitterRuns::default(),
+            sinks: Vec::new(),
+            grid_ready: false,
+            initial_population: Population {
+                alive: particles.len() as u32,
+                ..Population::default()
+            },
+            emit,
             buffers,
             pipelines,
             bind_group,
@@ -185,13 +215,15 @@ impl Fluid {
         }
     }
 
-    /// Number of particles.
+    /// Number of particles alive, as of a recent frame
+    /// ([`Fluid::population`]; exactly the count it was made with for a
+    /// fluid that does not flow).
     pub fn len(&self) -> usize {
-        self.n as usize
+        self.population().alive as usize
     }
-    /// Whether the fluid has no particles (never, once built).
+    /// Whether no particle is alive.
     pub fn is_empty(&self) -> bool {
-        self.n == 0
+        self.len() == 0
     }
     /// The parameters in use.
     pub fn params(&self) -> &FluidParams {
@@ -231,6 +263,7 @@ impl Fluid {
     /// Replaces the solid colliders; they are used from the next `step` on.
     pub fn set_colliders(&mut self, colliders: &[Collider]) -> Result<(), FluidError> {
         validate_colliders(colliders)?;
+        crate::validate::validate_collider_room(colliders.len(), self.sinks.len())?;
         if let Some(cpu) = &mut self.cpu {
             cpu.set_colliders(colliders)?;
         }
@@ -251,6 +284,7 @@ impl Fluid {
     /// Per-particle external forces (N), in input order; they stay until
     /// replaced. An empty slice clears them.
     pub fn set_external_forces(&mut self, forces: &[Vec3]) -> Result<(), FluidError> {
+        crate::validate::validate_forces_still(self.flowing, forces)?;
         validate_forces(forces, self.n as usize)?;
         if let Some(cpu) = &mut self.cpu {
             return cpu.set_external_forces(forces);

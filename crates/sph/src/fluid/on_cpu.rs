@@ -18,6 +18,14 @@ impl Fluid {
         let q = &self.queue;
         q.write_buffer(&self.buffers.positions, 0, bytes(pos));
         q.write_buffer(&self.buffers.velocities, 0, bytes(vel));
+        // the living count where the renderers' indirect draws read it
+        let pop = cpu.population();
+        let (cells, at) = self.buffers.count_at(&self.derived);
+        q.write_buffer(
+            cells,
+            at,
+            bytemuck::cast_slice(&[pop.alive, 0, pop.emitted, pop.removed]),
+        );
         if let (Some(gpu), Some((pos, vel, head))) = (&self.foam, cpu.foam_slots()) {
             q.write_buffer(&gpu.positions, 0, bytes(pos));
             q.write_buffer(&gpu.velocities, 0, bytes(vel));

@@ -30,7 +30,9 @@ impl Fluid {
         if count == 0 || self.n == 0 {
             return;
         }
-        let (sp, still) = relax_setup(&self.params, &self.derived, self.n, &self.colliders);
+        let (mut sp, still) = relax_setup(&self.params, &self.derived, self.n, &self.colliders);
+        // the unused slots stay out of the grid; no sink, no emitter yet
+        sp.compact = self.flowing as u32;
         if !still.is_empty() {
             self.queue
                 .write_buffer(&self.buffers.colliders, 0, bytemuck::cast_slice(&still));
@@ -60,5 +62,6 @@ impl Fluid {
         // every sub-step read slot 0; the next frame's go after it
         self.slot_cursor = 1;
         self.last_offset = 0;
+        self.grid_ready = true;
     }
 }

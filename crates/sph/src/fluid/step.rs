@@ -10,7 +10,16 @@ use crate::gpu_types::{GpuCollider, SimParams};
 use crate::validate::num_bodies;
 use crate::{MAX_SUBSTEPS, StepPlan, StepReport};
 
+/// Byte offset of the population in the solver's head.
+const POPULATION_AT: u64 = std::mem::offset_of!(crate::gpu_types::GpuSolverHead, population) as u64;
+
 impl Fluid {
+    /// The sub-step's flow fields: whether dead slots sort last, the sinks.
+    pub(super) fn flow_params(&self, sp: &mut SimParams) {
+        sp.compact = self.flowing as u32;
+        sp.num_sinks = self.sinks.len() as u32;
+    }
+
     /// Sub-steps `step(dt)` would take, and their length: WCSPH's acoustic
     /// bound, or DFSPH's λ s / v_max from the last read-back largest speed,
     /// raised by what gravity and the pointer can add in the frame.
@@ -45,6 +54,8 @@ impl Fluid {
             .as_ref()
             .map_or(0.0, |d| d.stats.latest().map_or(d.v_max, |s| s.max_speed));
         let push = self.pointer.map_or(0.0, |p| p.strength);
+        // new water leaves the nozzles at their speed
+        let v_max = v_max.max(self.runs.max_speed());
         self.derived.substep_bound(v_max, push, dt)
     }
 
@@ -95,10 +106,19 @@ impl Fluid {
         let first = self.slot_cursor;
         self.slot_cursor += count;
 
-        let gpu: Vec<GpuCollider> = self.colliders.iter().map(GpuCollider::from).collect();
+        let mut gpu: Vec<GpuCollider> = self.colliders.iter().map(GpuCollider::from).collect();
+        gpu.extend(self.sinks.iter().map(GpuCollider::sink));
         if !gpu.is_empty() {
             self.queue
                 .write_buffer(&self.buffers.colliders, 0, bytemuck::cast_slice(&gpu));
+        }
+        let (time, mut ready) = (self.time, self.grid_ready);
+        let frame = self.runs.plan_frame(time, count, sub_dt, &mut ready);
+        self.grid_ready = ready;
+        if let Some(e) = self.emit.as_ref().filter(|_| !frame.points.is_empty()) {
+            let words = crate::fluid::flow::candidate_words(&frame.points);
+            self.queue
+                .write_buffer(&e.candidates, 0, bytemuck::cast_slice(&words));
         }
         let mut bytes = vec![0u8; (SLOT * count as u64) as usize];
         let mut surface = false;
@@ -119,6 +139,8 @@ impl Fluid {
                 sp.max_iterations_density = d.recorded[1];
             }
             surface = sp.surface_forces();
+            self.flow_params(&mut sp);
+            (sp.emit_first, sp.emit_count) = frame.spans[s as usize];
             let at = (s as u64 * SLOT) as usize;
             bytes[at..at + size_of::<SimParams>()].copy_from_slice(bytemuck::bytes_of(&sp));
         }
@@ -138,7 +160,11 @@ impl Fluid {
         for s in 0..count {
             let offset = ((first + s) as u64 * SLOT) as u32;
             match &self.dfsph {
-                Some(d) => self.encode_dfsph_substep(encoder, d, offset, timed && s == 0, surface),
+                Some(d) => {
+                    let emits = frame.spans[s as usize].1 > 0;
+                    self.encode_emit(encoder, emits, offset, timed && s == 0);
+                    self.encode_dfsph_substep(encoder, d, offset, timed && s == 0, surface)
+                }
                 None => self.encode_substep(encoder, offset, timed && s == 0),
             }
             if bodies > 0 {
@@ -149,6 +175,9 @@ impl Fluid {
             timer.finish(encoder);
         }
         if let Some(d) = &mut self.dfsph {
+            // the population beside the solver's statistics, read back with them
+            let (cells, at) = self.buffers.count_at(&self.derived);
+            encoder.copy_buffer_to_buffer(cells, at, &self.buffers.solver, POPULATION_AT, 16);
             d.stats.copy(encoder, &self.buffers.solver);
         }
         // colliders rest from now on unless moved again
