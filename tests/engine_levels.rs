@@ -53,7 +53,7 @@ fn every_shipped_level_parses_and_builds_a_scene() {
             );
         }
         let params = level.fluid_params();
-        assert_eq!(params.container, level.container);
+        assert_eq!(params.container, level.container.aabb());
         params.derive().unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(
             level

@@ -25,9 +25,11 @@ fn entity(name: &str, mesh: MeshKind, position: Vec3) -> EntityDesc {
 fn scene(entities: Vec<EntityDesc>) -> Scene {
     let level = Level {
         name: "test".into(),
-        container: Aabb::new(Vec3::ZERO, Vec3::ONE),
+        container: Aabb::new(Vec3::ZERO, Vec3::ONE).into(),
         fluid: FluidParams::default(),
         fluid_blocks: vec![Aabb::new(Vec3::ZERO, Vec3::splat(0.5))],
+        emitters: Vec::new(),
+        sinks: Vec::new(),
         entities,
         camera: CameraStart {
             position: Vec3::new(0.0, 0.0, 5.0),

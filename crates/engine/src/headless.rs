@@ -5,9 +5,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use glam::Vec3;
 use onde_sph::export::{Summary, write_ply_file};
 use onde_sph::output::OutputPath;
-use onde_sph::{Fluid, FluidError, SolverStats};
+use onde_sph::{Aabb, Face, Fluid, FluidError, Population, SolverStats};
 
 use crate::bodies::{BodyState, BodyWorld};
 use crate::fluid::FluidOptions;
@@ -25,6 +26,8 @@ pub struct FrameStats {
     pub solver: Option<SolverStats>,
     /// Every dynamic body at the end of the frame.
     pub bodies: Vec<BodyState>,
+    /// Particles alive, emitted and removed since the start.
+    pub population: Population,
 }
 
 impl FrameStats {
@@ -32,7 +35,7 @@ impl FrameStats {
     pub fn json(&self) -> String {
         let s = &self.summary;
         format!(
-            "{{\"frame\":{},\"time\":{:.6},\"particles\":{},\"mean_density_error\":{:.6e},\"max_density_error\":{:.6e},\"max_speed\":{:.6},\"kinetic_energy\":{:.6e},\"mean_pressure\":{:.3},\"max_pressure\":{:.3},\"substeps\":{},{}\"ms_per_step\":{:.3},\"bodies\":[{}]}}",
+            "{{\"frame\":{},\"time\":{:.6},\"particles\":{},\"mean_density_error\":{:.6e},\"max_density_error\":{:.6e},\"max_speed\":{:.6},\"kinetic_energy\":{:.6e},\"mean_pressure\":{:.3},\"max_pressure\":{:.3},\"emitted\":{},\"removed\":{},\"substeps\":{},{}\"ms_per_step\":{:.3},\"bodies\":[{}]}}",
             self.frame,
             self.time,
             s.count,
@@ -42,6 +45,8 @@ impl FrameStats {
             s.kinetic_energy,
             s.mean_pressure,
             s.max_pressure,
+            self.population.emitted,
+            self.population.removed,
             self.substeps,
             self.solver.map_or(String::new(), |v| {
                 let it = v.mean_iterations();
@@ -86,6 +91,8 @@ pub struct RunSummary {
     pub substeps: u64,
     /// DFSPH: iterations summed over the run, [divergence, density].
     pub iterations: [u64; 2],
+    /// Particles alive at the end, emitted and removed over the run.
+    pub population: Population,
 }
 
 impl RunSummary {
@@ -118,6 +125,14 @@ impl std::fmt::Display for RunSummary {
                 ", iterations/sub-step divergence {:.2} density {:.2}",
                 per(self.iterations[0]),
                 per(self.iterations[1])
+            )?;
+        }
+        let p = self.population;
+        if p.emitted + p.removed > 0 {
+            write!(
+                f,
+                ", {} particles at the end ({} emitted, {} removed)",
+                p.alive, p.emitted, p.removed
             )?;
         }
         write!(
@@ -265,6 +280,8 @@ pub fn run_headless(
             // the read-back waits for the frame, so its statistics are in
             let particles = fluid.read_particles()?;
             let solver = fluid.solver_stats();
+            let population = fluid.read_population()?;
+            summary.population = population;
             summary.add_iterations(solver);
             let ms = t.elapsed().as_secs_f64() * 1e3;
             let s = Summary::of(&particles, mass, params.rest_density);
@@ -279,6 +296,7 @@ pub fn run_headless(
                 substeps,
                 solver,
                 bodies: world.states(),
+                population,
             };
             if let (Some(w), Some(path)) = (stats.as_mut(), &opts.stats) {
                 writeln!(w, "{}", line.json()).map_err(stats_error(path))?;
@@ -330,16 +348,71 @@ pub struct SoakSummary {
     pub checks: u32,
     /// Dynamic bodies non-finite or outside the container, most at one check.
     pub body_faults: usize,
+    /// Whether particles come and go (emitters, sinks, open faces): the
+    /// count is then checked against the living count, and for steadiness.
+    pub flows: bool,
+    /// Living particles not counted finite and inside, most at one check.
+    pub uncounted: usize,
+    /// The living count at each check.
+    pub alive: Vec<u32>,
+    /// Emitted and removed since the start, at the last check.
+    pub emitted: u32,
+    pub removed: u32,
+    /// Resident memory (kB) at each check, where the system tells it.
+    pub resident_kb: Vec<u64>,
+}
+
+/// How far the living count may stray from its mean over a soak's last
+/// half (fraction).
+pub const STEADY_WITHIN: f64 = 0.10;
+/// How much the resident memory may grow over a soak's last half (kB).
+pub const MEMORY_GROWTH_KB: u64 = 16 * 1024;
+
+/// This process's resident memory (kB), from `/proc/self/status`.
+pub fn resident_kb() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }
 
 impl SoakSummary {
     /// Whether the run stayed sound: nothing non-finite, nothing outside,
     /// every particle counted at every check.
     pub fn sound(&self) -> bool {
-        self.nan == 0
-            && self.escaped == 0
-            && self.min_count == self.particles
-            && self.body_faults == 0
+        let counted = if self.flows {
+            self.uncounted == 0
+                && self
+                    .steadiness()
+                    .is_none_or(|(_, _, off)| off <= STEADY_WITHIN)
+        } else {
+            self.min_count == self.particles
+        };
+        self.nan == 0 && self.escaped == 0 && counted && self.body_faults == 0 && self.memory_flat()
+    }
+
+    /// The living count over the last half of the checks: (mean, least and
+    /// most, the largest share off the mean).
+    pub fn steadiness(&self) -> Option<(f64, (u32, u32), f64)> {
+        let half = &self.alive[self.alive.len() / 2..];
+        if half.is_empty() {
+            return None;
+        }
+        let mean = half.iter().map(|&a| a as f64).sum::<f64>() / half.len() as f64;
+        let (lo, hi) = (*half.iter().min()?, *half.iter().max()?);
+        let off = ((hi as f64 - mean).max(mean - lo as f64)) / mean.max(1.0);
+        Some((mean, (lo, hi), off))
+    }
+
+    /// Resident memory at the middle check and the last (kB).
+    pub fn memory(&self) -> Option<(u64, u64)> {
+        let mid = *self.resident_kb.get(self.resident_kb.len() / 2)?;
+        Some((mid, *self.resident_kb.last()?))
+    }
+
+    /// Whether the memory grew by at most [`MEMORY_GROWTH_KB`] over the last half.
+    pub fn memory_flat(&self) -> bool {
+        self.memory()
+            .is_none_or(|(mid, end)| end <= mid + MEMORY_GROWTH_KB)
     }
 }
 
@@ -362,7 +435,30 @@ impl std::fmt::Display for SoakSummary {
             100.0 * self.worst_mean_density_error,
             100.0 * self.worst_max_density_error,
             if self.sound() { "sound" } else { "FAILED" }
-        )
+        )?;
+        if self.flows {
+            write!(
+                f,
+                "; flowing: {} emitted, {} removed, uncounted {}",
+                self.emitted, self.removed, self.uncounted
+            )?;
+            if let Some((mean, (lo, hi), off)) = self.steadiness() {
+                write!(
+                    f,
+                    ", alive over the last half {lo} ..= {hi} about {mean:.0} (±{:.1} %)",
+                    100.0 * off
+                )?;
+            }
+        }
+        if let Some((mid, end)) = self.memory() {
+            write!(
+                f,
+                "; resident memory {:.1} MB at the middle, {:.1} MB at the end",
+                mid as f64 / 1024.0,
+                end as f64 / 1024.0
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -382,10 +478,24 @@ pub fn soak(
 ) -> Result<SoakSummary, HeadlessError> {
     let params = *fluid.params();
     let (mass, container) = (fluid.derived().mass, params.container);
+    // a particle past an open face is removed at the next sub-step: up to
+    // a spacing (the speed cap) out is still in the fluid
+    let reach = |face: Face| {
+        if params.open.contains(face) {
+            params.particle_spacing
+        } else {
+            0.0
+        }
+    };
+    let bounds = Aabb::new(
+        container.min - Vec3::new(reach(Face::MinX), reach(Face::MinY), reach(Face::MinZ)),
+        container.max + Vec3::new(reach(Face::MaxX), reach(Face::MaxY), reach(Face::MaxZ)),
+    );
     let mut s = SoakSummary {
         level: world.scene.name.clone(),
         particles: fluid.len(),
         min_count: fluid.len(),
+        flows: fluid.flows(),
         ..Default::default()
     };
     let start = Instant::now();
@@ -407,11 +517,18 @@ pub fn soak(
             .collect();
         let inside = finite
             .iter()
-            .filter(|p| container.contains(p.position))
+            .filter(|p| bounds.contains(p.position))
             .count();
         s.nan = s.nan.max(particles.len() - finite.len());
         s.escaped = s.escaped.max(finite.len() - inside);
         s.min_count = s.min_count.min(inside);
+        let population = fluid.read_population()?;
+        s.uncounted = s
+            .uncounted
+            .max((population.alive as usize).saturating_sub(inside));
+        s.alive.push(population.alive);
+        (s.emitted, s.removed) = (population.emitted, population.removed);
+        s.resident_kb.extend(resident_kb());
         let body_faults = world
             .states()
             .iter()

@@ -46,6 +46,9 @@ pub struct InteractionState {
     pub right_down: bool,
     /// The entity being dragged.
     pub dragging: Option<EntityId>,
+    /// The pour key is held (interaction mode: water pours along the
+    /// cursor's ray).
+    pub pouring: bool,
 }
 
 /// What a hook's [`FluidHook::update`] sees of the frame about to be drawn.

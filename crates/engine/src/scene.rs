@@ -118,7 +118,7 @@ impl Scene {
         Self {
             name: level.name.clone(),
             entities: level.entities.iter().map(Entity::from_desc).collect(),
-            container: level.container,
+            container: level.container.aabb(),
             fluid_blocks: level.fluid_blocks.clone(),
             highlighted: None,
         }

@@ -260,7 +260,17 @@ pub(crate) fn validate_sink(
     Ok(())
 }
 
-/// Checks a set of emitters and sinks together.
+/// Checks a set of emitters and sinks together against `params`, as
+/// [`crate::Fluid::set_emitters`] and [`crate::Fluid::set_sinks`] do
+/// (level files are checked with it before any fluid exists).
+pub fn check_flow(
+    emitters: &[Emitter],
+    sinks: &[Aabb],
+    params: &FluidParams,
+) -> Result<(), FluidError> {
+    validate_flow(emitters, sinks, params)
+}
+
 pub(crate) fn validate_flow(
     emitters: &[Emitter],
     sinks: &[Aabb],
@@ -366,15 +376,22 @@ pub(crate) struct EmitterRuns {
 }
 
 impl EmitterRuns {
-    /// Replaces the emitters; one already running keeps its schedule.
+    /// Replaces the emitters; one already running keeps its schedule, and
+    /// so does one moved or turned in the same place of the list (a pour
+    /// that follows the cursor).
     pub fn set(&mut self, emitters: &[Emitter], spacing: f32) {
         let old = std::mem::take(&mut self.runs);
         self.runs = emitters
             .iter()
-            .map(|e| {
+            .enumerate()
+            .map(|(i, e)| {
                 if let Some(r) = old.iter().find(|r| r.emitter == *e) {
                     return r.clone();
                 }
+                let kept = old
+                    .get(i)
+                    .filter(|r| r.emitter.radius == e.radius && r.emitter.speed == e.speed)
+                    .map_or(0.0, |r| r.advanced);
                 let dir = e.direction.normalize();
                 let (u, w) = dir.any_orthonormal_pair();
                 let pattern = disc_pattern(e.radius, spacing);
@@ -386,7 +403,7 @@ impl EmitterRuns {
                         .map(|[i, j]| (u * *i as f32 + w * *j as f32) * spacing)
                         .collect(),
                     pitch: pattern.len() as f32 * spacing.powi(3) / area,
-                    advanced: 0.0,
+                    advanced: kept,
                 }
             })
             .collect();

@@ -53,6 +53,7 @@ pub use contract::{minimum_limits, optional_features, required_features, require
 pub use error::FluidError;
 pub use flow::{
     EMIT_CLEARANCE, Emitter, FRAME_POINTS, Face, MAX_EMIT_POINTS, MAX_SINKS, OpenFaces, Population,
+    check_flow,
 };
 pub use fluid::{DebugState, Fluid};
 pub use foam::{DiffuseKind, DiffuseParticle, FoamSettings};

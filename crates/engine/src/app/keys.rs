@@ -23,6 +23,7 @@ impl App {
             KeyCode::ArrowRight => i.turn_right = pressed,
             KeyCode::ArrowUp => i.turn_up = pressed,
             KeyCode::ArrowDown => i.turn_down = pressed,
+            KeyCode::KeyF => self.game.interaction.pouring = pressed,
             _ => {}
         }
         if !pressed || repeat {

@@ -17,6 +17,37 @@ pub struct FluidOptions {
     pub sim: Sim,
 }
 
+/// Seconds of a level's emitters the default capacity holds (an emitter
+/// that never stops, in a level with no sink, then holds back).
+pub const EMITTER_SECONDS: f32 = 20.0;
+
+/// The capacity a level's fluid gets when `fluid.max_particles` is not set:
+/// the `initial` particles, what the emitters pour in [`EMITTER_SECONDS`]
+/// (or until they stop), and room for the pour key (a quarter more, at
+/// least 1 000). Also the message saying so, where the level has emitters.
+pub fn default_capacity(level: &Level, spacing: f32, initial: usize) -> (u32, Option<String>) {
+    let volume: f32 = level
+        .emitters
+        .iter()
+        .map(|e| {
+            let open = e
+                .stop
+                .map_or(EMITTER_SECONDS, |s| (s - e.start).min(EMITTER_SECONDS));
+            e.volume_rate() * open
+        })
+        .sum();
+    let emitted = (volume / spacing.powi(3)).ceil() as usize;
+    let pour = (initial / 4).max(1_000);
+    let total = (initial + emitted + pour).min(crate::level::MAX_LEVEL_PARTICLES);
+    let note = (!level.emitters.is_empty()).then(|| {
+        format!(
+            "level `{}`: fluid.max_particles not set; the fluid holds {total} particles ({initial} to start, {emitted} for {EMITTER_SECONDS} s of its emitters, {pour} for pouring)",
+            level.name
+        )
+    });
+    (total as u32, note)
+}
+
 /// The level's parameters and particles, with the size options applied and
 /// nobody starting inside a collider. A requested count is met within a
 /// few per cent: the spacing from the blocks' volume is corrected for the
@@ -100,13 +131,24 @@ pub fn build_fluid(
     scene: &Scene,
     size: FluidOptions,
 ) -> Result<Fluid, FluidError> {
-    let (params, particles) = level_fluid(level, scene, size);
-    relaxed_fluid(
+    let (mut params, particles) = level_fluid(level, scene, size);
+    if params.max_particles == 0 {
+        let (capacity, note) = default_capacity(level, params.particle_spacing, particles.len());
+        let device_max = onde_sph::max_particles_for(&device.limits(), params.solver);
+        params.max_particles = capacity.min(device_max as u32).max(particles.len() as u32);
+        if let Some(note) = note {
+            log::info!("{note}");
+        }
+    }
+    let mut fluid = relaxed_fluid(
         device,
         queue,
         params,
         &particles,
         &scene.colliders(),
         size.sim,
-    )
+    )?;
+    fluid.set_sinks(&level.sinks)?;
+    fluid.set_emitters(&level.emitters)?;
+    Ok(fluid)
 }

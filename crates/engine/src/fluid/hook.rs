@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use onde_sph::{DFSPH_STAGES, Fluid, FluidError, FluidParams, Pointer, StepReport};
+use onde_sph::{DFSPH_STAGES, Emitter, Fluid, FluidError, FluidParams, Pointer, StepReport};
 
 use super::budget::{MAX_FRAME_DT, SubstepBudget};
 use super::build::build_fluid;
@@ -22,6 +22,8 @@ pub struct SphHook {
     device: Option<wgpu::Device>,
     queue: Option<wgpu::Queue>,
     spheres: Option<SpheresRenderer>,
+    /// When the held pour began (the fluid's time).
+    pour_started: Option<f32>,
     surface: Option<WaterRenderer>,
     fluid: Option<Fluid>,
     level: Option<Level>,
@@ -67,6 +69,7 @@ impl SphHook {
             error: None,
             level_request: None,
             budget: SubstepBudget::default(),
+            pour_started: None,
         }
     }
 
@@ -113,7 +116,11 @@ impl SphHook {
             return Ok(());
         };
         let mut level = level.clone();
-        if let Some(p) = params {
+        if let Some(mut p) = params {
+            // a level without a capacity gets the default for its new size
+            if level.fluid.max_particles == 0 {
+                p.max_particles = 0;
+            }
             level.fluid = p;
         }
         // particles are placed around the level's colliders as they start,
@@ -205,6 +212,25 @@ impl SphHook {
         if let Err(e) = fluid.set_pointer(pointer) {
             self.error = Some(e.to_string());
         }
+        if let Some(level) = &self.level {
+            let mut emitters = level.emitters.clone();
+            let pour = pouring_ray(interaction)
+                .and_then(|ray| super::pour::pour_emitter(fluid.params(), &ray, fluid.time()));
+            match (pour, self.pour_started) {
+                // a held pour keeps its start, so its schedule runs on
+                (Some(p), Some(t)) => emitters.push(Emitter { start: t, ..p }),
+                (Some(p), None) => {
+                    self.pour_started = Some(p.start);
+                    emitters.push(p);
+                }
+                (None, _) => self.pour_started = None,
+            }
+            if fluid.emitters() != emitters
+                && let Err(e) = fluid.set_emitters(&emitters)
+            {
+                self.error = Some(e.to_string());
+            }
+        }
         let running = !self.controls.paused || std::mem::take(&mut self.step_once);
         if !running {
             self.times.report = StepReport::default();
@@ -231,6 +257,13 @@ impl SphHook {
         self.times.record_ms = t.elapsed().as_secs_f32() * 1e3;
         self.times.on_cpu = fluid.sim() == onde_sph::Sim::Cpu;
     }
+}
+
+/// The ray to pour along: the pour key held in interaction mode.
+pub fn pouring_ray(i: &InteractionState) -> Option<crate::camera::Ray> {
+    (i.mode == Mode::Interaction && i.pouring)
+        .then_some(i.pointer_ray)
+        .flatten()
 }
 
 /// Push (left button) or pull (right button) along the pointer ray, in
@@ -349,9 +382,15 @@ impl FluidHook for SphHook {
     fn status(&self) -> Option<String> {
         let f = self.fluid.as_ref()?;
         let r = self.times.report;
+        let p = f.population();
+        let flow = if f.flows() {
+            format!(" ({} emitted, {} removed)", p.emitted, p.removed)
+        } else {
+            String::new()
+        };
         Some(format!(
-            "{} particles · {} sub-steps of {:.2} ms · t = {:.2} s",
-            f.len(),
+            "{} particles{flow} · {} sub-steps of {:.2} ms · t = {:.2} s",
+            p.alive,
             r.substeps,
             r.substep_dt * 1e3,
             f.time()

@@ -9,6 +9,7 @@ pub mod color;
 pub mod controls;
 pub mod hook;
 mod panel;
+pub mod pour;
 pub mod spheres;
 
 pub use budget::{SubstepBudget, substep_ms};

@@ -11,12 +11,13 @@ pub const BUILTIN_PREFIX: &str = "builtin:";
 
 /// The shipped levels, embedded so that the binary finds them wherever it
 /// runs from or is installed.
-pub const BUILTIN_LEVELS: [(&str, &str); 5] = [
+pub const BUILTIN_LEVELS: [(&str, &str); 6] = [
     ("canal", include_str!("../../levels/canal.ron")),
     ("dam_break", include_str!("../../levels/dam_break.ron")),
     ("drops", include_str!("../../levels/drops.ron")),
     ("harbour", include_str!("../../levels/harbour.ron")),
     ("pool", include_str!("../../levels/pool.ron")),
+    ("river", include_str!("../../levels/river.ron")),
 ];
 
 /// The path a shipped level is known by (`builtin:pool.ron`).

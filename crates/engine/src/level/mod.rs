@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use glam::Vec3;
-use onde_sph::{Aabb, FluidParams, MAX_COLLIDERS, Particle};
+use onde_sph::{Aabb, Emitter, FluidParams, MAX_COLLIDERS, OpenFaces, Particle};
 use serde::{Deserialize, Serialize};
 
 mod error;
@@ -68,18 +68,63 @@ fn check_coords(field: &str, points: &[Vec3]) -> Result<(), String> {
 pub struct Level {
     /// Shown on screen.
     pub name: String,
-    /// The box the fluid never leaves (m, world space).
-    pub container: Aabb,
-    /// Fluid parameters; `container` in here is ignored (see [`Level::fluid_params`]).
+    /// The box the fluid never leaves but through its open faces (m, world space).
+    pub container: Container,
+    /// Fluid parameters; `container` and `open` in here are ignored (see
+    /// [`Level::fluid_params`]).
     #[serde(default)]
     pub fluid: FluidParams,
     /// Regions filled with particles at `fluid.particle_spacing` when the level starts.
     #[serde(default)]
     pub fluid_blocks: Vec<Aabb>,
+    /// Disc nozzles that pour water in while they are open.
+    #[serde(default)]
+    pub emitters: Vec<Emitter>,
+    /// Boxes that remove every particle that enters them (drains).
+    #[serde(default)]
+    pub sinks: Vec<Aabb>,
     /// Everything drawn, in draw order.
     #[serde(default)]
     pub entities: Vec<EntityDesc>,
     pub camera: CameraStart,
+}
+
+/// The fluid's box, and which of its faces are outflows.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Container {
+    /// The corner with the least x, y and z (m).
+    pub min: Vec3,
+    /// The corner with the greatest x, y and z (m).
+    pub max: Vec3,
+    /// Faces a particle leaves the fluid through, e.g. `[MaxX]`.
+    #[serde(default)]
+    pub open: OpenFaces,
+}
+
+impl Container {
+    /// The box.
+    pub fn aabb(&self) -> Aabb {
+        Aabb::new(self.min, self.max)
+    }
+    /// Side lengths (m).
+    pub fn size(&self) -> Vec3 {
+        self.max - self.min
+    }
+    /// Whether `p` lies inside or on the boundary.
+    pub fn contains(&self, p: Vec3) -> bool {
+        self.aabb().contains(p)
+    }
+}
+
+impl From<Aabb> for Container {
+    fn from(b: Aabb) -> Self {
+        Self {
+            min: b.min,
+            max: b.max,
+            open: OpenFaces::NONE,
+        }
+    }
 }
 
 /// Where the camera starts.
@@ -171,7 +216,8 @@ impl Level {
     /// The fluid parameters with the level's container.
     pub fn fluid_params(&self) -> FluidParams {
         FluidParams {
-            container: self.container,
+            container: self.container.aabb(),
+            open: self.container.open,
             ..self.fluid
         }
     }
@@ -247,6 +293,27 @@ impl Level {
                 "fluid_blocks: {n} particles, more than the {MAX_LEVEL_PARTICLES} allowed; increase fluid.particle_spacing"
             ));
         }
+        let max = self.fluid.max_particles as usize;
+        if max > MAX_LEVEL_PARTICLES {
+            return Err(format!(
+                "fluid.max_particles: {max}, more than the {MAX_LEVEL_PARTICLES} allowed"
+            ));
+        }
+        if max != 0 && max < n {
+            return Err(format!(
+                "fluid.max_particles: {max} is below the {n} particles the fluid_blocks start with"
+            ));
+        }
+        for (i, e) in self.emitters.iter().enumerate() {
+            e.validate(i, &self.fluid_params())
+                .map_err(|err| format!("emitters[{i}]: {err}"))?;
+        }
+        onde_sph::check_flow(&self.emitters, &self.sinks, &self.fluid_params()).map_err(|err| {
+            match err {
+                onde_sph::FluidError::InvalidSink { index, .. } => format!("sinks[{index}]: {err}"),
+                _ => format!("emitters: {err}"),
+            }
+        })?;
         let mut colliders = 0;
         for (i, e) in self.entities.iter().enumerate() {
             check_name(&format!("entities[{i}].name"), &e.name)?;
@@ -318,9 +385,10 @@ impl Level {
                 colliders += 1;
             }
         }
-        if colliders > MAX_COLLIDERS {
+        if colliders + self.sinks.len() > MAX_COLLIDERS {
             return Err(format!(
-                "{colliders} colliders, more than the {MAX_COLLIDERS} the fluid takes"
+                "{colliders} colliders and {} sinks, more than the {MAX_COLLIDERS} the fluid takes",
+                self.sinks.len()
             ));
         }
         check_coords("camera.position", &[self.camera.position])?;
