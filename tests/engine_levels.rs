@@ -44,7 +44,13 @@ fn every_shipped_level_parses_and_builds_a_scene() {
         assert_eq!(scene.entities.len(), level.entities.len());
         assert!(!level.name.is_empty());
         let n = level.particle_count();
-        assert!((3_000..=12_000).contains(&n), "{name}: {n} particles");
+        // a level with emitters may start small: the river starts with 974
+        let least = if level.emitters.is_empty() {
+            3_000
+        } else {
+            500
+        };
+        assert!((least..=12_000).contains(&n), "{name}: {n} particles");
         assert_eq!(level.particles().len(), n);
         for p in level.particles() {
             assert!(

@@ -103,12 +103,18 @@ fn the_gpu_emits_and_removes_what_the_cpu_does() {
         let (pg, pc) = (g.read_population().unwrap(), c.read_population().unwrap());
         assert_eq!(pg, pc, "frame {f}");
         let (a, b) = (g.read_particles().unwrap(), c.read_particles().unwrap());
-        // both keep the grid's order: slot by slot
-        for (x, y) in a.iter().zip(&b) {
-            worst = worst.max((x.position - y.position).length());
+        // both keep the grid's order, but a particle on a cell's face (a
+        // rounding error apart) sorts into a different slot: each GPU
+        // particle against its nearest on the CPU
+        for x in &a {
+            let nearest = b
+                .iter()
+                .map(|y| (x.position - y.position).length_squared())
+                .fold(f32::MAX, f32::min);
+            worst = worst.max(nearest.sqrt());
         }
     }
-    eprintln!("largest slot-by-slot distance: {worst:.2e} m");
+    eprintln!("largest distance to the nearest twin particle: {worst:.2e} m");
     assert!(worst < 1e-3, "{worst}");
 }
 
@@ -221,4 +227,89 @@ fn bad_emitters_sinks_and_capacities_are_refused_by_name() {
         Fluid::new(&g.device, &g.queue, huge, &particles).err(),
         Some(FluidError::TooManyParticles { .. })
     ));
+}
+
+/// A 0.4 × 0.5 × 0.3 m tank filled to `depth`, on `sim`, relaxed.
+fn full_tank(sim: Sim, depth: f32) -> (Fluid, f32) {
+    let g = gpu();
+    let s = 0.03;
+    let params = FluidParams {
+        particle_spacing: s,
+        container: Aabb::new(Vec3::ZERO, Vec3::new(0.4, 0.5, 0.3)),
+        viscosity: 0.01,
+        max_particles: 6_000,
+        ..FluidParams::default()
+    };
+    let particles = onde_sph::setup::fill_box(Aabb::new(Vec3::ZERO, Vec3::new(0.4, depth, 0.3)), s);
+    let mut fluid = Fluid::with_sim(&g.device, &g.queue, params, &particles, sim).unwrap();
+    fluid.relax();
+    (fluid, depth)
+}
+
+/// Runs a second, returning the fastest particle and the worst density
+/// solve's stopping error seen.
+fn run_second(fluid: &mut Fluid) -> (f32, f32) {
+    let (mut fastest, mut error) = (0.0f32, 0.0f32);
+    let mut t = 0.0;
+    while t < 1.0 {
+        t += frame(fluid, DT).simulated;
+        let particles = fluid.read_particles().unwrap();
+        assert!(particles.iter().all(|p| p.position.is_finite()));
+        fastest = particles
+            .iter()
+            .map(|p| p.velocity.length())
+            .fold(fastest, f32::max);
+        if let Some(s) = fluid.solver_stats() {
+            error = error.max(s.max_error[1]);
+        }
+    }
+    (fastest, error)
+}
+
+#[test]
+fn an_emitter_into_a_full_tank_and_a_pour_inside_the_water_do_not_explode() {
+    let _serial = common::serial();
+    for sim in [Sim::Gpu, Sim::Cpu] {
+        // the same tank without an emitter: what the solver does anyway
+        let (mut calm, depth) = full_tank(sim, 0.35);
+        let (calm_fastest, calm_error) = run_second(&mut calm);
+        // a nozzle 5 cm over the water aimed into it: the water rises to
+        // its mouth, which it then blocks; and the engine's pour from a ray
+        // that starts inside the water, aimed up, its mouth at the surface
+        let speed = 1.0;
+        let into = Emitter {
+            position: Vec3::new(0.2, 0.4, 0.15),
+            direction: Vec3::NEG_Y,
+            radius: 0.05,
+            speed,
+            start: 0.0,
+            stop: None,
+        };
+        let params = *calm.params();
+        let ray = onde_engine::camera::Ray::new(Vec3::new(0.2, 0.25, 0.15), Vec3::Y);
+        let pour = onde_engine::fluid::pour::pour_emitter(&params, &ray, 0.0).unwrap();
+        for (name, emitter) in [("into", into), ("pour", pour)] {
+            let (mut fluid, _) = full_tank(sim, depth);
+            let before = fluid.read_population().unwrap();
+            fluid.set_emitters(&[emitter]).unwrap();
+            let (fastest, error) = run_second(&mut fluid);
+            let bound = emitter.speed + (2.0 * 9.81 * 0.5f32).sqrt() + 1.0;
+            let pop = fluid.read_population().unwrap();
+            eprintln!(
+                "{sim:?} {name}: fastest {fastest:.3} m/s (bound {bound:.2}; without it {calm_fastest:.3}), density solve stopped at {:.3} % at worst (tolerance {:.3} %, without it {:.3} %), emitted {} into {}",
+                100.0 * error,
+                100.0 * params.density_tolerance,
+                100.0 * calm_error,
+                pop.emitted,
+                before.alive
+            );
+            assert!(fastest < bound, "{sim:?} {name}: {fastest}");
+            assert!(pop.emitted > 100, "{sim:?} {name}: it poured: {pop:?}");
+            // the solver's targets: its tolerance, or what it stops at in
+            // the same tank with no emitter (its first frames hit the
+            // iteration cap), with a tenth to spare
+            let target = params.density_tolerance.max(calm_error) * 1.1;
+            assert!(error <= target, "{sim:?} {name}: {error} against {target}");
+        }
+    }
 }

@@ -166,8 +166,12 @@ fn radial_spread(strength: f32) -> (f32, f32) {
         entities: vec![],
         ..level.clone()
     });
-    let mut fluid =
-        build_fluid(&g.device, &g.queue, &level, &scene, FluidOptions::default()).unwrap();
+    // followed by index: the fluid keeps its count and slots
+    let options = FluidOptions {
+        fixed_count: true,
+        ..Default::default()
+    };
+    let mut fluid = build_fluid(&g.device, &g.queue, &level, &scene, options).unwrap();
     frames(&mut fluid, 20);
     let axis = Vec3::new(0.8, 0.0, 0.2);
     let radial = |p: Vec3| ((p - axis) * Vec3::new(1.0, 0.0, 1.0)).length();

@@ -14,7 +14,7 @@ use onde_engine::fluid::hook::SphHook;
 use onde_engine::level::parse_level;
 use onde_engine::offscreen::{OFFSCREEN_FORMAT, render_game};
 use onde_engine::{Game, Level, NoFluid, Renderer};
-use onde_sph::{Fluid, Particle};
+use onde_sph::{Fluid, FluidParams, Particle};
 use onde_water::SurfaceDebug;
 
 /// Saves `img` under `$ONDE_TEST_IMAGES/name.png` when that is set, to
@@ -360,7 +360,11 @@ fn a_ball_of_fluid_has_a_round_silhouette() {
     ));
     let (mut game, mut renderer) = game(level, paused());
     let hook = sph(&mut game);
-    let params = *hook.fluid().unwrap().params();
+    // the level's capacity was for its own block
+    let params = FluidParams {
+        max_particles: 0,
+        ..*hook.fluid().unwrap().params()
+    };
     let particles = ball(centre, radius, spacing);
     hook.set_fluid(Fluid::new(&g.device, &g.queue, params, &particles).unwrap());
     hook.surface_mut().unwrap().debug = SurfaceDebug::Coverage;

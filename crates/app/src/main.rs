@@ -202,6 +202,7 @@ fn run(cli: Cli, path: PathBuf) -> anyhow::Result<()> {
         fluid: FluidOptions {
             particles: cli.particles.map(|n| n as usize),
             sim,
+            fixed_count: false,
         },
         color_mode: cli.color,
         surface: !cli.spheres,

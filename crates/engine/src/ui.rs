@@ -34,6 +34,10 @@ pub const HELP: &[(&str, &str)] = &[
     ("Ctrl", "faster"),
     ("Wheel, + / -", "move speed"),
     ("Left click", "capture cursor / pick & drag (interaction)"),
+    (
+        "F (hold)",
+        "pour water along the cursor's ray (interaction)",
+    ),
     ("Esc", "release the cursor"),
     ("1-9, PgUp / PgDn", "switch level"),
     ("R", "reload the level"),

@@ -504,9 +504,11 @@ mod tests {
             let n = disc_pattern(r, 1.0).len() as f32;
             let area = std::f32::consts::PI * r * r;
             assert!(n >= area, "r {r}: {n} points for {area}");
-            // the pitch N s³ / (π r²) stays within 1.3 spacings beyond r = 1
+            // the pitch N s³ / (π r²): within 1.6 spacings from r = 1 (5
+            // points for π), 1.3 from r = 1.5
             if r >= 1.0 {
-                assert!(n / area < 1.3, "r {r}: pitch {}", n / area);
+                let most = if r >= 1.5 { 1.3 } else { 1.6 };
+                assert!(n / area < most, "r {r}: pitch {}", n / area);
             }
         }
     }
@@ -527,7 +529,9 @@ mod tests {
         let mut points = Vec::new();
         let dt = 0.002;
         for k in 0..1000 {
-            runs.substep(k as f64 * dt as f64, dt, &mut points);
+            let mut layer = Vec::new();
+            runs.substep(k as f64 * dt as f64, dt, &mut layer);
+            points.extend(layer);
         }
         let volume = points.len() as f32 * s * s * s;
         let expected = e.volume_rate() * 1.0;

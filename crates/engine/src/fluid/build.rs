@@ -15,6 +15,11 @@ pub struct FluidOptions {
     /// Where the sub-steps run (`--sim`, `ONDE_SIM`): by default the CPU
     /// backend on a software rasterizer, the GPU elsewhere.
     pub sim: Sim,
+    /// Keep the starting count where the level has no emitter, sink, open
+    /// face or `max_particles`: no room for the pour key, so the fluid does
+    /// not flow and each particle keeps its slot (tests that follow
+    /// particles by index ask for it).
+    pub fixed_count: bool,
 }
 
 /// Seconds of a level's emitters the default capacity holds (an emitter
@@ -132,7 +137,9 @@ pub fn build_fluid(
     size: FluidOptions,
 ) -> Result<Fluid, FluidError> {
     let (mut params, particles) = level_fluid(level, scene, size);
-    if params.max_particles == 0 {
+    // WCSPH keeps its count: emitters, sinks and room run in DFSPH
+    let still = size.fixed_count && level.emitters.is_empty() && level.sinks.is_empty();
+    if params.max_particles == 0 && params.solver == onde_sph::Solver::Dfsph && !still {
         let (capacity, note) = default_capacity(level, params.particle_spacing, particles.len());
         let device_max = onde_sph::max_particles_for(&device.limits(), params.solver);
         params.max_particles = capacity.min(device_max as u32).max(particles.len() as u32);

@@ -212,7 +212,7 @@ impl SphHook {
         if let Err(e) = fluid.set_pointer(pointer) {
             self.error = Some(e.to_string());
         }
-        if let Some(level) = &self.level {
+        if let Some(level) = self.level.as_ref().filter(|_| fluid.flows()) {
             let mut emitters = level.emitters.clone();
             let pour = pouring_ray(interaction)
                 .and_then(|ray| super::pour::pour_emitter(fluid.params(), &ray, fluid.time()));
