@@ -410,6 +410,83 @@ fn hot_reload_picks_up_an_edit_and_a_broken_file_keeps_the_fluid() {
     assert_ne!(later, running, "the fluid stopped");
 }
 
+/// The pour key through the real hook: in interaction mode, F held with the
+/// cursor's ray over the tank pours (the status line counts the emitted),
+/// in movement mode it does nothing; and a reload with a bad emitter is
+/// refused with the file, the emitter and its field named, the same fluid
+/// running on.
+#[test]
+fn the_pour_key_pours_and_a_bad_emitter_on_reload_keeps_the_fluid() {
+    use onde_engine::camera::Ray;
+    use onde_engine::hook::Mode;
+    use onde_engine::offscreen::{OFFSCREEN_FORMAT, render_game};
+    use onde_engine::{Game, Renderer};
+    let g = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tank.ron");
+    std::fs::write(&file, TANK).unwrap();
+    let mut game = Game::new(
+        load_level(&file).unwrap(),
+        file.clone(),
+        Box::new(SphHook::default()),
+    );
+    let mut renderer = Renderer::new(&g.device, &g.queue, OFFSCREEN_FORMAT);
+    game.attach(&g.device, &g.queue, &mut renderer);
+    let frames = |game: &mut Game, renderer: &mut Renderer, n| {
+        render_game(&g.device, &g.queue, renderer, game, n, (64, 48)).unwrap();
+    };
+    let hook = |game: &Game| {
+        game.hook
+            .as_any()
+            .and_then(|a| a.downcast_ref::<SphHook>())
+            .unwrap()
+            .fluid()
+            .unwrap()
+            .read_population()
+            .unwrap()
+    };
+    let start = hook(&game);
+    // looking down into the tank from above its middle
+    game.interaction.pointer_ray = Some(Ray::new(Vec3::new(0.6, 1.2, 0.2), Vec3::NEG_Y));
+    game.interaction.pouring = true;
+    frames(&mut game, &mut renderer, 20);
+    assert_eq!(hook(&game).emitted, 0, "movement mode pours nothing");
+    game.interaction.mode = Mode::Interaction;
+    frames(&mut game, &mut renderer, 30);
+    let poured = hook(&game);
+    assert!(game.hook_error.is_none(), "{:?}", game.hook_error);
+    assert!(poured.emitted > 100, "{start:?} -> {poured:?}");
+    assert_eq!(poured.alive, start.alive + poured.emitted - poured.removed);
+    let status = game.hook.status().unwrap();
+    // the status line's count is a read-back, perhaps a frame behind
+    assert!(
+        status.contains(" emitted, ") && status.contains(" removed)"),
+        "{status}"
+    );
+    game.interaction.pouring = false;
+    frames(&mut game, &mut renderer, 5);
+    let stopped = hook(&game).emitted;
+    frames(&mut game, &mut renderer, 10);
+    assert_eq!(hook(&game).emitted, stopped, "letting go stops the pour");
+    // a reload with an emitter of radius 0: refused, named, nothing changes
+    let bad = TANK.replace(
+        "    camera:",
+        "    emitters: [(position: (0.6, 0.4, 0.2), direction: (0.0, -1.0, 0.0), radius: 0.0, speed: 1.0)],\n    camera:",
+    );
+    std::fs::write(&file, bad).unwrap();
+    let before = hook(&game);
+    let err = game
+        .switch_to(&file, &g.device, &g.queue)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("tank.ron") && err.contains("emitters[0]") && err.contains("radius"),
+        "{err}"
+    );
+    assert_eq!(hook(&game), before, "the running fluid changed");
+    frames(&mut game, &mut renderer, 2);
+}
+
 /// Surface tension on every shipped level, at water's σ = 0.0728 N/m and
 /// ten times that (the drops level: its own 2 N/m), against the same level
 /// with none: a simulated second each, sane, with the fastest particle of

@@ -24,6 +24,8 @@ pub struct SphHook {
     spheres: Option<SpheresRenderer>,
     /// When the held pour began (the fluid's time).
     pour_started: Option<f32>,
+    /// The level's emitters as the panel has edited them.
+    emitters: Vec<Emitter>,
     surface: Option<WaterRenderer>,
     fluid: Option<Fluid>,
     level: Option<Level>,
@@ -70,6 +72,7 @@ impl SphHook {
             level_request: None,
             budget: SubstepBudget::default(),
             pour_started: None,
+            emitters: Vec::new(),
         }
     }
 
@@ -88,6 +91,7 @@ impl SphHook {
 
     /// Replaces the running fluid (tools and tests that build their own).
     pub fn set_fluid(&mut self, fluid: Fluid) {
+        self.emitters = fluid.emitters();
         self.fluid = Some(fluid);
     }
 
@@ -135,6 +139,7 @@ impl SphHook {
             fluid.sim().name().to_uppercase(),
             self.controls.fluid.sim
         );
+        self.emitters = fluid.emitters();
         self.fluid = Some(fluid);
         Ok(())
     }
@@ -212,8 +217,8 @@ impl SphHook {
         if let Err(e) = fluid.set_pointer(pointer) {
             self.error = Some(e.to_string());
         }
-        if let Some(level) = self.level.as_ref().filter(|_| fluid.flows()) {
-            let mut emitters = level.emitters.clone();
+        if fluid.flows() {
+            let mut emitters = self.emitters.clone();
             let pour = pouring_ray(interaction)
                 .and_then(|ray| super::pour::pour_emitter(fluid.params(), &ray, fluid.time()));
             match (pour, self.pour_started) {
@@ -359,8 +364,12 @@ impl FluidHook for SphHook {
             error: self.error.as_deref(),
             fluid: self.fluid.as_ref(),
             times: &self.times,
+            emitters: &self.emitters,
         };
         let asked = panel(ctx, &input, &mut self.controls);
+        if let Some(e) = asked.emitters {
+            self.emitters = e;
+        }
         if asked.edited.is_some() {
             self.edited = asked.edited;
         }

@@ -4,7 +4,8 @@
 
 use std::path::PathBuf;
 
-use onde_sph::{Fluid, FluidParams, Solver};
+use glam::Vec3;
+use onde_sph::{Emitter, Fluid, FluidParams, Solver};
 
 use super::color::ColorMode;
 use super::controls::{
@@ -23,6 +24,8 @@ pub(crate) struct PanelInput<'a> {
     pub error: Option<&'a str>,
     pub fluid: Option<&'a Fluid>,
     pub times: &'a FrameTimes,
+    /// The emitters running (the level's, as edited here; not the pour).
+    pub emitters: &'a [Emitter],
 }
 
 /// What the player asked for this frame, besides the controls it edits in
@@ -37,6 +40,8 @@ pub(crate) struct PanelRequests {
     pub reset: bool,
     /// Switch to this level file.
     pub level: Option<PathBuf>,
+    /// New emitters, applied at the next step.
+    pub emitters: Option<Vec<Emitter>>,
 }
 
 /// Draws the panel; returns what the player asked for.
@@ -59,6 +64,77 @@ pub(crate) fn panel(
                 .show(ui, |ui| contents(ui, input, controls, &mut asked));
         });
     asked
+}
+
+/// Nozzle speeds the panel offers (m/s).
+const EMITTER_SPEED_RANGE: std::ops::RangeInclusive<f32> = 0.2..=5.0;
+
+/// The population, and the emitters: open or closed, speed and radius, one
+/// added over the container's middle, one removed.
+fn flow_section(ui: &mut egui::Ui, fluid: &Fluid, emitters: &[Emitter], asked: &mut PanelRequests) {
+    let p = fluid.population();
+    ui.label(format!(
+        "{} of {} particles; {} emitted, {} removed",
+        p.alive,
+        fluid.capacity(),
+        p.emitted,
+        p.removed
+    ));
+    egui::CollapsingHeader::new("Emitters (F pours)")
+        .default_open(false)
+        .show(ui, |ui| {
+            let params = fluid.params();
+            let s = params.particle_spacing;
+            let now = fluid.time() as f32;
+            let mut list = emitters.to_vec();
+            let mut changed = false;
+            let mut remove = None;
+            for (i, e) in list.iter_mut().enumerate() {
+                ui.horizontal(|ui| {
+                    let mut open = e.open_at(now as f64);
+                    if ui.checkbox(&mut open, format!("#{i} open")).changed() {
+                        // closing stops it now; opening runs it from now on
+                        (e.start, e.stop) = if open {
+                            (now.min(e.start), None)
+                        } else {
+                            (e.start, Some(now.max(e.start + 1e-3)))
+                        };
+                        changed = true;
+                    }
+                    if ui.small_button("remove").clicked() {
+                        remove = Some(i);
+                    }
+                });
+                changed |= ui
+                    .add(egui::Slider::new(&mut e.speed, EMITTER_SPEED_RANGE).text("speed (m/s)"))
+                    .changed();
+                let radius = 0.5 * s..=(8.0 * s).min(0.25 * params.container.size().min_element());
+                changed |= ui
+                    .add(egui::Slider::new(&mut e.radius, radius).text("radius (m)"))
+                    .changed();
+            }
+            if let Some(i) = remove {
+                list.remove(i);
+                changed = true;
+            }
+            if ui.button("add a tap over the middle").clicked() {
+                let c = params.container;
+                let radius = (3.0 * s).min(0.25 * c.size().min_element());
+                let top = c.max.y - radius - 2.0 * s;
+                list.push(Emitter {
+                    position: Vec3::new(0.5 * (c.min.x + c.max.x), top, 0.5 * (c.min.z + c.max.z)),
+                    direction: Vec3::NEG_Y,
+                    radius,
+                    speed: 1.0,
+                    start: now,
+                    stop: None,
+                });
+                changed = true;
+            }
+            if changed {
+                asked.emitters = Some(list);
+            }
+        });
 }
 
 fn contents(
@@ -173,6 +249,9 @@ fn contents(
                     }
                 });
             });
+    }
+    if fluid.flows() {
+        flow_section(ui, fluid, input.emitters, asked);
     }
     ui.separator();
     ui.horizontal(|ui| {
@@ -346,6 +425,7 @@ mod tests {
             error: None,
             fluid: None,
             times: &times,
+            emitters: &[],
         };
         let mut controls = Controls::default();
         let raw = egui::RawInput {
