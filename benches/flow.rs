@@ -4,8 +4,9 @@
 //! slots: what the engine gives a level without emitters, for the pour
 //! key) and flowing (an emitter pouring into the tank, a drain in its far
 //! corner, its far face open), one 2 ms sub-step at a time, on the GPU path
-//! and on the CPU backend, with each backend's stage timers averaged over
-//! 12 sub-steps (the emitter offers a layer only every few).
+//! and on the CPU backend, the three cases stepped in turn, with each
+//! backend's stage timers averaged over 24 sub-steps each (the emitter
+//! offers a layer only every few).
 //! `ONDE_BENCH_SIZES` picks the sizes.
 
 use std::time::{Duration, Instant};
@@ -89,30 +90,32 @@ fn build(gpu: &Gpu, params: FluidParams, particles: &[Particle], sim: Sim, case:
     fluid
 }
 
-/// Mean ms of a sub-step over 12 after a first few, and each stage's mean
-/// ms over them.
-fn measure(gpu: &Gpu, fluid: &mut Fluid) -> (f64, Vec<f32>) {
+/// The three cases' fluids stepped in turn, a sub-step each, 24 rounds
+/// after 5 (so the machine's drift and the flow's own evolution fall on all
+/// three alike): each case's mean ms of a sub-step and of each stage.
+fn measure(gpu: &Gpu, fluids: &mut [Fluid]) -> Vec<(f64, Vec<f32>)> {
     // lavapipe compiles a kernel at its first dispatches: not the cost
     for _ in 0..5 {
-        substep(gpu, fluid);
+        fluids.iter_mut().for_each(|f| substep(gpu, f));
     }
-    let runs = 12;
-    let mut stages = vec![0.0f32; DFSPH_STAGES.len()];
-    let mut wall = 0.0;
-    for _ in 0..runs {
-        let t = Instant::now();
-        substep(gpu, fluid);
-        wall += t.elapsed().as_secs_f64() * 1e3;
-        // the GPU's timestamps come back a frame or two late: the mean is
-        // over 12 sub-steps all the same
-        if let Some(ms) = fluid.stage_timings() {
-            stages
-                .iter_mut()
-                .zip(ms)
-                .for_each(|(a, m)| *a += m / runs as f32);
+    let rounds = 24;
+    let mut out = vec![(0.0, vec![0.0f32; DFSPH_STAGES.len()]); fluids.len()];
+    for _ in 0..rounds {
+        for (f, (wall, stages)) in fluids.iter_mut().zip(out.iter_mut()) {
+            let t = Instant::now();
+            substep(gpu, f);
+            *wall += t.elapsed().as_secs_f64() * 1e3 / rounds as f64;
+            // the GPU's timestamps come back a frame or two late: the mean
+            // is over 24 sub-steps all the same
+            if let Some(ms) = f.stage_timings() {
+                stages
+                    .iter_mut()
+                    .zip(ms)
+                    .for_each(|(a, m)| *a += m / rounds as f32);
+            }
         }
     }
-    (wall / runs as f64, stages)
+    out
 }
 
 fn bench(c: &mut Criterion) {
@@ -133,16 +136,24 @@ fn bench(c: &mut Criterion) {
                 group.bench_with_input(BenchmarkId::new(label, count), &count, |b, _| {
                     b.iter(|| substep(&gpu, &mut fluid))
                 });
-                let mut fresh = build(&gpu, params, &particles, sim, case);
-                let (ms, stages) = measure(&gpu, &mut fresh);
-                let alive = fresh.read_population().unwrap().alive;
-                rows.push((count, backend, case, ms, stages, alive));
+            }
+            let cases = [Case::Closed, Case::Room, Case::Flowing];
+            let mut fresh: Vec<Fluid> = cases
+                .iter()
+                .map(|&c| build(&gpu, params, &particles, sim, c))
+                .collect();
+            for ((ms, stages), (case, f)) in measure(&gpu, &mut fresh)
+                .into_iter()
+                .zip(cases.iter().zip(&fresh))
+            {
+                let alive = f.read_population().unwrap().alive;
+                rows.push((count, backend, *case, ms, stages, alive));
             }
         }
     }
     group.finish();
     println!(
-        "\nadapter: {}; one 2 ms sub-step of a dam break, mean of 12",
+        "\nadapter: {}; one 2 ms sub-step of a dam break, the three cases in turn, mean of 24",
         gpu.describe()
     );
     println!(

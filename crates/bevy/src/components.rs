@@ -27,6 +27,11 @@ pub struct FluidVolume {
     pub relax: bool,
     /// Foam, spray and bubbles, drawn over the water.
     pub foam: bool,
+    /// Disc nozzles pouring water in ([`onde_sph::Emitter`]); a change
+    /// applies live.
+    pub emitters: Arc<Vec<onde_sph::Emitter>>,
+    /// Boxes that remove the water entering them; a change applies live.
+    pub sinks: Arc<Vec<Aabb>>,
 }
 
 impl FluidVolume {
@@ -37,13 +42,19 @@ impl FluidVolume {
             blocks: Arc::new(blocks),
             relax: true,
             foam: true,
+            emitters: Arc::new(Vec::new()),
+            sinks: Arc::new(Vec::new()),
         }
     }
 
-    /// The fluid of an Onde level: its parameters, container and blocks,
-    /// as `onde` builds it.
+    /// The fluid of an Onde level: its parameters, container (and open
+    /// faces), blocks, emitters and sinks, as `onde` builds it.
     pub fn from_level(level: &onde_engine::Level) -> Self {
-        Self::new(level.fluid_params(), level.fluid_blocks.clone())
+        Self {
+            emitters: Arc::new(level.emitters.clone()),
+            sinks: Arc::new(level.sinks.clone()),
+            ..Self::new(level.fluid_params(), level.fluid_blocks.clone())
+        }
     }
 
     /// The container's corners in Bevy's types.

@@ -7,10 +7,11 @@ use std::time::Instant;
 
 use bevy::prelude::*;
 use bevy::render::renderer::{PendingCommandBuffers, RenderDevice, RenderQueue};
-use onde_sph::{Collider, Fluid, FluidError, FoamSettings, Sim, StepReport};
+use onde_sph::{Collider, Fluid, FluidError, FluidParams, FoamSettings, Sim, StepReport};
 
 use crate::bridge::Bridge;
 use onde_engine::fluid::budget::{MAX_FRAME_DT, SubstepBudget, substep_ms};
+use onde_engine::fluid::build::default_capacity;
 use onde_engine::fluid::{fill_blocks, relaxed_fluid};
 
 use crate::components::{FluidPace, FluidStats, FluidVolume};
@@ -89,13 +90,21 @@ pub fn build(
     sim: Sim,
 ) -> Result<Fluid, FluidError> {
     let particles = fill_blocks(&volume.blocks, volume.params.particle_spacing, colliders);
+    let mut params = volume.params;
+    // room for the emitters, as the engine gives a level
+    if params.max_particles == 0 && !volume.emitters.is_empty() {
+        let spacing = params.particle_spacing;
+        params.max_particles = default_capacity(&volume.emitters, spacing, particles.len()).0;
+    }
     let mut fluid = if volume.relax {
-        relaxed_fluid(device, queue, volume.params, &particles, colliders, sim)?
+        relaxed_fluid(device, queue, params, &particles, colliders, sim)?
     } else {
-        let mut fluid = Fluid::with_sim(device, queue, volume.params, &particles, sim)?;
+        let mut fluid = Fluid::with_sim(device, queue, params, &particles, sim)?;
         fluid.set_colliders(colliders)?;
         fluid
     };
+    fluid.set_sinks(&volume.sinks)?;
+    fluid.set_emitters(&volume.emitters)?;
     if volume.foam {
         fluid.set_foam(Some(FoamSettings::default()))?;
     }
@@ -144,8 +153,17 @@ pub fn prepare_fluid(
         let live = match (&mut state.fluid, same_water) {
             (Some(fluid), true) => Some(
                 fluid
-                    .set_params(volume.params)
-                    .and_then(|()| fluid.set_foam(volume.foam.then(FoamSettings::default))),
+                    // the capacity the build chose stays
+                    .set_params(FluidParams {
+                        max_particles: match volume.params.max_particles {
+                            0 => fluid.params().max_particles,
+                            n => n,
+                        },
+                        ..volume.params
+                    })
+                    .and_then(|()| fluid.set_foam(volume.foam.then(FoamSettings::default)))
+                    .and_then(|()| fluid.set_sinks(&volume.sinks))
+                    .and_then(|()| fluid.set_emitters(&volume.emitters)),
             ),
             _ => None,
         };

@@ -25,6 +25,8 @@ pub(crate) struct DfsphPipelines {
     pub normals: wgpu::ComputePipeline,
     pub surface_tension: wgpu::ComputePipeline,
     pub integrate: wgpu::ComputePipeline,
+    /// The particle passes' indirect dispatch from the living count.
+    pub dispatch_args: wgpu::ComputePipeline,
 }
 
 impl DfsphPipelines {
@@ -60,6 +62,11 @@ impl DfsphPipelines {
             normals: plain(Writes::Normal, &shaders::DF_NORMALS),
             surface_tension: plain(Writes::Nothing, &shaders::DF_SURFACE_TENSION),
             integrate: plain(Writes::Nothing, &shaders::DF_INTEGRATE),
+            dispatch_args: compute_pipeline(
+                device,
+                &layout(Writes::Nothing, true),
+                &shaders::DF_DISPATCH_ARGS,
+            ),
         }
     }
 }

@@ -2,7 +2,7 @@
 //! nobody starting inside a collider.
 
 use onde_sph::setup::{remove_inside, spacing_for_count};
-use onde_sph::{Aabb, Collider, Fluid, FluidError, FluidParams, Particle, Sim};
+use onde_sph::{Aabb, Collider, Emitter, Fluid, FluidError, FluidParams, Particle, Sim};
 
 use crate::level::Level;
 use crate::scene::Scene;
@@ -26,13 +26,13 @@ pub struct FluidOptions {
 /// that never stops, in a level with no sink, then holds back).
 pub const EMITTER_SECONDS: f32 = 20.0;
 
-/// The capacity a level's fluid gets when `fluid.max_particles` is not set:
-/// the `initial` particles, what the emitters pour in [`EMITTER_SECONDS`]
-/// (or until they stop), and room for the pour key (a quarter more, at
-/// least 1 000). Also the message saying so, where the level has emitters.
-pub fn default_capacity(level: &Level, spacing: f32, initial: usize) -> (u32, Option<String>) {
-    let volume: f32 = level
-        .emitters
+/// The capacity a fluid of `initial` particles with `emitters` gets when
+/// `fluid.max_particles` is not set: the `initial` particles, what the
+/// emitters pour in [`EMITTER_SECONDS`] (or until they stop) at `spacing`,
+/// and room for the pour key (a quarter more, at least 1 000). Returns the
+/// total and the emitters' share.
+pub fn default_capacity(emitters: &[Emitter], spacing: f32, initial: usize) -> (u32, usize) {
+    let volume: f32 = emitters
         .iter()
         .map(|e| {
             let open = e
@@ -44,13 +44,7 @@ pub fn default_capacity(level: &Level, spacing: f32, initial: usize) -> (u32, Op
     let emitted = (volume / spacing.powi(3)).ceil() as usize;
     let pour = (initial / 4).max(1_000);
     let total = (initial + emitted + pour).min(crate::level::MAX_LEVEL_PARTICLES);
-    let note = (!level.emitters.is_empty()).then(|| {
-        format!(
-            "level `{}`: fluid.max_particles not set; the fluid holds {total} particles ({initial} to start, {emitted} for {EMITTER_SECONDS} s of its emitters, {pour} for pouring)",
-            level.name
-        )
-    });
-    (total as u32, note)
+    (total as u32, emitted)
 }
 
 /// The level's parameters and particles, with the size options applied and
@@ -140,11 +134,16 @@ pub fn build_fluid(
     // WCSPH keeps its count: emitters, sinks and room run in DFSPH
     let still = size.fixed_count && level.emitters.is_empty() && level.sinks.is_empty();
     if params.max_particles == 0 && params.solver == onde_sph::Solver::Dfsph && !still {
-        let (capacity, note) = default_capacity(level, params.particle_spacing, particles.len());
+        let n = particles.len();
+        let (capacity, emitted) = default_capacity(&level.emitters, params.particle_spacing, n);
         let device_max = onde_sph::max_particles_for(&device.limits(), params.solver);
-        params.max_particles = capacity.min(device_max as u32).max(particles.len() as u32);
-        if let Some(note) = note {
-            log::info!("{note}");
+        params.max_particles = capacity.min(device_max as u32).max(n as u32);
+        if !level.emitters.is_empty() {
+            log::info!(
+                "level `{}`: fluid.max_particles not set; the fluid holds {} particles ({n} to start, {emitted} for {EMITTER_SECONDS} s of its emitters, the rest for pouring)",
+                level.name,
+                params.max_particles
+            );
         }
     }
     let mut fluid = relaxed_fluid(

@@ -165,6 +165,7 @@ fn store_error_sum(err: f32, lid: u32, wid: vec3<u32>, nwg: vec3<u32>) {
     }
 }
 
+// Workgroups of the solves' error passes: one thread a living particle.
 fn error_groups() -> u32 {
-    return (steer.num_particles + WG - 1u) / WG;
+    return max((alive() + WG - 1u) / WG, 1u);
 }

@@ -123,7 +123,8 @@ impl Buffers {
                 HEAD_BYTES + 8 * n.div_ceil(WG as u64),
                 plain,
             ),
-            args: empty("dfsph::args", 32, wgpu::BufferUsages::INDIRECT),
+            // per solve (x, y, z, pad), then the particle passes' (x, y, z)
+            args: empty("dfsph::args", 48, wgpu::BufferUsages::INDIRECT),
         }
     }
 

@@ -10,6 +10,8 @@ use crate::layout;
 
 /// The dispatch limit per dimension: longer dispatches wrap into y.
 const MAX_GROUPS_X: u32 = 65535;
+/// Byte offset of the particle passes' indirect arguments in `args`.
+const PARTICLE_ARGS: u64 = 32;
 
 impl Fluid {
     pub(super) fn groups(threads: u32) -> (u32, u32) {
@@ -41,6 +43,27 @@ impl Fluid {
         timed: bool,
     ) {
         self.pass_with(encoder, stage, pipeline, None, offset, timed);
+    }
+
+    /// A DFSPH particle pass of one dispatch, as many threads as particles
+    /// alive (`dfsph::dispatch_args` set them), group 1 the textures.
+    fn pass_alive(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        stage: Stage,
+        pipeline: &wgpu::ComputePipeline,
+        gather: &wgpu::BindGroup,
+        offset: u32,
+        timed: bool,
+    ) {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(stage.label()),
+            timestamp_writes: self.timestamps(timed, stage),
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
+        pass.set_bind_group(1, gather, &[]);
+        pass.dispatch_workgroups_indirect(&self.buffers.args, PARTICLE_ARGS);
     }
 
     /// A pass of one dispatch; `gather`: DFSPH's textures as group 1.
@@ -126,15 +149,20 @@ impl Fluid {
         let b = &self.buffers;
         d.gather
             .publish(encoder, self.n, &b.sorted_pos, &b.sorted_vel);
+        {
+            // untimed: one thread, folded into the neighbours' stage
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("dfsph::dispatch_args"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&dp.dispatch_args);
+            pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
+            pass.set_bind_group(1, d.gather.group(Writes::Nothing), &[]);
+            pass.set_bind_group(2, &d.ctl_group, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
         let pass = |encoder: &mut wgpu::CommandEncoder, stage, pipeline, w| {
-            self.pass_with(
-                encoder,
-                stage,
-                pipeline,
-                Some(d.gather.group(w)),
-                offset,
-                timed,
-            );
+            self.pass_alive(encoder, stage, pipeline, d.gather.group(w), offset, timed);
         };
         pass(
             encoder,
@@ -169,7 +197,6 @@ impl Fluid {
         timed: bool,
     ) {
         let dp = &d.pipelines;
-        let (x, y) = Self::groups(self.n);
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some(Stage::SurfaceTension.label()),
             timestamp_writes: self.timestamps(timed, Stage::SurfaceTension),
@@ -177,10 +204,10 @@ impl Fluid {
         pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
         pass.set_bind_group(1, d.gather.group(Writes::Normal), &[]);
         pass.set_pipeline(&dp.normals);
-        pass.dispatch_workgroups(x, y, 1);
+        pass.dispatch_workgroups_indirect(&self.buffers.args, PARTICLE_ARGS);
         pass.set_bind_group(1, d.gather.group(Writes::Nothing), &[]);
         pass.set_pipeline(&dp.surface_tension);
-        pass.dispatch_workgroups(x, y, 1);
+        pass.dispatch_workgroups_indirect(&self.buffers.args, PARTICLE_ARGS);
     }
 
     fn encode_solve(
