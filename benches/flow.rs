@@ -11,29 +11,14 @@
 
 use std::time::{Duration, Instant};
 
+mod common;
+
+use common::{sizes, substep};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use onde_sph::device::{self, Gpu};
 use onde_sph::setup::dam_break;
 use onde_sph::{Aabb, DFSPH_STAGES, Emitter, Face, Fluid, FluidParams, OpenFaces, Particle, Sim};
-
-fn sizes() -> Vec<usize> {
-    std::env::var("ONDE_BENCH_SIZES")
-        .ok()
-        .map(|s| s.split(',').filter_map(|v| v.trim().parse().ok()).collect())
-        .unwrap_or_else(|| vec![8_232])
-}
-
-/// One sub-step of 2 ms, submitted and waited for.
-fn substep(gpu: &Gpu, fluid: &mut Fluid) {
-    let mut enc = gpu.device.create_command_encoder(&Default::default());
-    fluid.step(&mut enc, 2e-3);
-    gpu.queue.submit([enc.finish()]);
-    fluid.fetch_timings();
-    gpu.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .unwrap();
-}
 
 #[derive(Clone, Copy, PartialEq)]
 enum Case {

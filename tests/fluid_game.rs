@@ -357,28 +357,42 @@ fn render_pass_time_exists_exactly_with_timestamp_queries() {
     }
 }
 
+/// The game of the level in `file` with Onde's fluid, attached to the test
+/// device, and its renderer.
+fn game_of(file: &Path) -> (onde_engine::Game, onde_engine::Renderer) {
+    let g = gpu();
+    let mut game = onde_engine::Game::new(
+        load_level(file).unwrap(),
+        file.to_path_buf(),
+        Box::new(SphHook::default()),
+    );
+    let mut renderer = onde_engine::Renderer::new(
+        &g.device,
+        &g.queue,
+        onde_engine::offscreen::OFFSCREEN_FORMAT,
+    );
+    game.attach(&g.device, &g.queue, &mut renderer);
+    (game, renderer)
+}
+
+/// `n` frames of `game`, rendered small.
+fn game_frames(game: &mut onde_engine::Game, renderer: &mut onde_engine::Renderer, n: u32) {
+    let g = gpu();
+    onde_engine::offscreen::render_game(&g.device, &g.queue, renderer, game, n, (64, 48)).unwrap();
+}
+
 /// Hot reload as the R key does it, through the real hook: an edited file
 /// is picked up (a new spacing, a new particle count); a broken one is
 /// refused and the same fluid runs on, same time, same particles.
 #[test]
 fn hot_reload_picks_up_an_edit_and_a_broken_file_keeps_the_fluid() {
-    use onde_engine::offscreen::{OFFSCREEN_FORMAT, render_game};
-    use onde_engine::{Game, Renderer};
+    use onde_engine::Game;
     let g = gpu();
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("tank.ron");
     std::fs::write(&file, TANK).unwrap();
-    let mut game = Game::new(
-        load_level(&file).unwrap(),
-        file.clone(),
-        Box::new(SphHook::default()),
-    );
-    let mut renderer = Renderer::new(&g.device, &g.queue, OFFSCREEN_FORMAT);
-    game.attach(&g.device, &g.queue, &mut renderer);
-    let frames = |game: &mut Game, renderer: &mut Renderer, n| {
-        render_game(&g.device, &g.queue, renderer, game, n, (64, 48)).unwrap();
-    };
-    frames(&mut game, &mut renderer, 3);
+    let (mut game, mut renderer) = game_of(&file);
+    game_frames(&mut game, &mut renderer, 3);
     // "N particles · ... · t = T s"
     let status = |game: &Game| game.hook.status().expect("the hook has a fluid");
     let count = |s: &str| s.split(' ').next().unwrap().parse::<usize>().unwrap();
@@ -397,14 +411,14 @@ fn hot_reload_picks_up_an_edit_and_a_broken_file_keeps_the_fluid() {
         edited.ends_with("t = 0.00 s"),
         "a reload restarts: {edited}"
     );
-    frames(&mut game, &mut renderer, 2);
+    game_frames(&mut game, &mut renderer, 2);
     let running = status(&game);
     // a broken file: refused with its position, nothing changes
     std::fs::write(&file, TANK.replace("container:", "container")).unwrap();
     let err = game.switch_to(&file, &g.device, &g.queue).unwrap_err();
     assert!(err.to_string().contains("tank.ron:"), "{err}");
     assert_eq!(status(&game), running, "the running fluid changed");
-    frames(&mut game, &mut renderer, 1);
+    game_frames(&mut game, &mut renderer, 1);
     let later = status(&game);
     assert_eq!(count(&later), count(&running));
     assert_ne!(later, running, "the fluid stopped");
@@ -417,24 +431,14 @@ fn hot_reload_picks_up_an_edit_and_a_broken_file_keeps_the_fluid() {
 /// running on.
 #[test]
 fn the_pour_key_pours_and_a_bad_emitter_on_reload_keeps_the_fluid() {
+    use onde_engine::Game;
     use onde_engine::camera::Ray;
     use onde_engine::hook::Mode;
-    use onde_engine::offscreen::{OFFSCREEN_FORMAT, render_game};
-    use onde_engine::{Game, Renderer};
     let g = gpu();
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("tank.ron");
     std::fs::write(&file, TANK).unwrap();
-    let mut game = Game::new(
-        load_level(&file).unwrap(),
-        file.clone(),
-        Box::new(SphHook::default()),
-    );
-    let mut renderer = Renderer::new(&g.device, &g.queue, OFFSCREEN_FORMAT);
-    game.attach(&g.device, &g.queue, &mut renderer);
-    let frames = |game: &mut Game, renderer: &mut Renderer, n| {
-        render_game(&g.device, &g.queue, renderer, game, n, (64, 48)).unwrap();
-    };
+    let (mut game, mut renderer) = game_of(&file);
     let hook = |game: &Game| {
         game.hook
             .as_any()
@@ -449,10 +453,10 @@ fn the_pour_key_pours_and_a_bad_emitter_on_reload_keeps_the_fluid() {
     // looking down into the tank from above its middle
     game.interaction.pointer_ray = Some(Ray::new(Vec3::new(0.6, 1.2, 0.2), Vec3::NEG_Y));
     game.interaction.pouring = true;
-    frames(&mut game, &mut renderer, 20);
+    game_frames(&mut game, &mut renderer, 20);
     assert_eq!(hook(&game).emitted, 0, "movement mode pours nothing");
     game.interaction.mode = Mode::Interaction;
-    frames(&mut game, &mut renderer, 30);
+    game_frames(&mut game, &mut renderer, 30);
     let poured = hook(&game);
     assert!(game.hook_error.is_none(), "{:?}", game.hook_error);
     assert!(poured.emitted > 100, "{start:?} -> {poured:?}");
@@ -464,9 +468,9 @@ fn the_pour_key_pours_and_a_bad_emitter_on_reload_keeps_the_fluid() {
         "{status}"
     );
     game.interaction.pouring = false;
-    frames(&mut game, &mut renderer, 5);
+    game_frames(&mut game, &mut renderer, 5);
     let stopped = hook(&game).emitted;
-    frames(&mut game, &mut renderer, 10);
+    game_frames(&mut game, &mut renderer, 10);
     assert_eq!(hook(&game).emitted, stopped, "letting go stops the pour");
     // a reload with an emitter of radius 0: refused, named, nothing changes
     let bad = TANK.replace(
@@ -484,7 +488,7 @@ fn the_pour_key_pours_and_a_bad_emitter_on_reload_keeps_the_fluid() {
         "{err}"
     );
     assert_eq!(hook(&game), before, "the running fluid changed");
-    frames(&mut game, &mut renderer, 2);
+    game_frames(&mut game, &mut renderer, 2);
 }
 
 /// Surface tension on every shipped level, at water's σ = 0.0728 N/m and
