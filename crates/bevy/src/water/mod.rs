@@ -251,7 +251,9 @@ pub fn draw_water(
         ..Default::default()
     });
     if spheres {
-        water.spheres.draw(&mut pass, particles.positions, particles.velocities);
+        water
+            .spheres
+            .draw(&mut pass, particles.positions, particles.velocities);
     } else {
         let foam = fluid
             .foam_buffers()

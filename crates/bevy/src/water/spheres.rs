@@ -64,7 +64,11 @@ impl Spheres {
 
     /// Takes the frame's living count (`Fluid::count_buffer`), before the
     /// pass that draws.
-    pub fn copy_count(&self, encoder: &mut wgpu::CommandEncoder, (count, at): (&wgpu::Buffer, u64)) {
+    pub fn copy_count(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        (count, at): (&wgpu::Buffer, u64),
+    ) {
         self.instances.copy_count(encoder, count, at);
     }
 
