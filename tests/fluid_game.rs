@@ -71,11 +71,19 @@ fn every_shipped_level_runs_headless() {
         );
         let ps = fluid.read_particles().unwrap();
         // the size asked for is honoured within 10 % (lattice rows and
-        // colliders included)
+        // colliders included) at the start; where water comes and goes,
+        // the end's count is the start's plus the emitted less the removed
         assert!(
-            ps.len().abs_diff(1500) * 10 <= 1500,
+            summary.particles.abs_diff(1500) * 10 <= 1500,
             "{name}: {} particles for 1 500 asked",
-            ps.len()
+            summary.particles
+        );
+        let pop = fluid.read_population().unwrap();
+        assert_eq!(ps.len(), pop.alive as usize, "{name}");
+        assert_eq!(
+            pop.alive as usize + pop.removed as usize,
+            summary.particles + pop.emitted as usize,
+            "{name}: {pop:?}"
         );
         assert_sane(&level, &ps);
         // the max includes lone splash droplets (ρ far below ρ0), so judge the mean

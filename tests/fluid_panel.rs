@@ -106,11 +106,14 @@ fn panel_extremes(solver: onde_sph::Solver, check_energy: bool) {
     let mut hook = SphHook::new(controls);
     hook.on_level_loaded(&g.device, &g.queue, &level, &scene.borrow())
         .unwrap();
-    let base = onde_sph::FluidParams {
+    let with_solver = onde_sph::FluidParams {
         solver,
         ..*hook.fluid().unwrap().params()
     };
-    hook.apply_params(base).unwrap();
+    hook.apply_params(with_solver).unwrap();
+    // as built: a WCSPH fluid keeps its count (no room for pouring)
+    let base = *hook.fluid().unwrap().params();
+    assert_eq!(base.solver, solver);
     let corners = [
         (
             *STIFFNESS_RANGE.end(),

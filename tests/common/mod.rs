@@ -154,9 +154,22 @@ pub fn assert_each_matches(what: &str, gpu: &[[f32; 4]], cpu: &[Vec3], rel: f32,
     );
 }
 
-/// No NaN and nothing outside `level`'s container, naming the level.
+/// No NaN and nothing outside `level`'s container, naming the level (past
+/// an open face, at most a spacing: a particle that crossed one in the last
+/// sub-step leaves at the next).
 pub fn assert_level_sane(level: &onde_engine::Level, ps: &[ParticleState]) {
-    let c = level.container;
+    use onde_sph::Face;
+    let s = level.fluid.particle_spacing;
+    let out = |f: Face| {
+        if level.container.open.contains(f) {
+            s
+        } else {
+            0.0
+        }
+    };
+    let mut c = level.container;
+    c.min -= Vec3::new(out(Face::MinX), out(Face::MinY), out(Face::MinZ));
+    c.max += Vec3::new(out(Face::MaxX), out(Face::MaxY), out(Face::MaxZ));
     for (i, p) in ps.iter().enumerate() {
         assert!(
             p.position.is_finite() && p.velocity.is_finite(),

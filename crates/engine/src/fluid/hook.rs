@@ -151,6 +151,15 @@ impl SphHook {
         let Some(fluid) = &mut self.fluid else {
             return Ok(());
         };
+        // a level without a capacity keeps the one its fluid was given
+        let mut params = params;
+        if self
+            .level
+            .as_ref()
+            .is_some_and(|l| l.fluid.max_particles == 0)
+        {
+            params.max_particles = fluid.params().max_particles;
+        }
         match fluid.set_params(params) {
             Err(FluidError::NeedsRebuild { .. }) => {
                 params.validate()?;
