@@ -135,7 +135,10 @@ impl Fluid {
         Ok(lists)
     }
 
-    fn read<T: bytemuck::Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, FluidError> {
+    pub(super) fn read<T: bytemuck::Pod>(
+        &self,
+        buffer: &wgpu::Buffer,
+    ) -> Result<Vec<T>, FluidError> {
         read_buffer(&self.device, &self.queue, buffer)
     }
 }

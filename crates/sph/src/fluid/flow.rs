@@ -142,7 +142,7 @@ impl Fluid {
         if let Some(cpu) = &self.cpu {
             return Ok(cpu.population());
         }
-        let words: Vec<u32> = self.read_buffer_words(&self.buffers.cell_start)?;
+        let words: Vec<u32> = self.read(&self.buffers.cell_start)?;
         let nc = self.derived.num_cells() as usize;
         Ok(Population {
             alive: words[nc],
@@ -158,9 +158,5 @@ impl Fluid {
     /// the living particles only, with no read-back.
     pub fn count_buffer(&self) -> (&wgpu::Buffer, u64) {
         self.buffers.count_at(&self.derived)
-    }
-
-    fn read_buffer_words(&self, buffer: &wgpu::Buffer) -> Result<Vec<u32>, FluidError> {
-        crate::read_buffer(&self.device, &self.queue, buffer)
     }
 }
