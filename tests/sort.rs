@@ -17,6 +17,18 @@ fn gpu_sort(keys: &[u32], bits: u32) -> (Vec<u32>, Vec<u32>) {
 /// while it runs, and a 1 M-key sort held it past the 6 s another test
 /// thread may wait for it (CI, 2026-12-16: "Could not lock adapter context").
 fn sort_with(sorter: &mut RadixSort, keys: &[u32], bits: u32) -> (Vec<u32>, Vec<u32>) {
+    sort_prefix(sorter, keys, bits, None)
+}
+
+/// Sorts `keys`, or, given `len`, only their first `len`: the length the
+/// sort reads from its `dims` buffer is overwritten after `prepare`, as a
+/// GPU pass does for a fluid that flows (`dfsph::sort_args`).
+fn sort_prefix(
+    sorter: &mut RadixSort,
+    keys: &[u32],
+    bits: u32,
+    len: Option<u32>,
+) -> (Vec<u32>, Vec<u32>) {
     let _serial = serial();
     let g = gpu();
     let n = keys.len() as u32;
@@ -40,6 +52,11 @@ fn sort_with(sorter: &mut RadixSort, keys: &[u32], bits: u32) -> (Vec<u32>, Vec<
             usage,
         });
     sorter.prepare(&g.queue, n, bits);
+    if let Some(len) = len {
+        let words = onde_sph::sort::dims_words(len);
+        g.queue
+            .write_buffer(sorter.dims(), 0, bytemuck::cast_slice(&words));
+    }
     let binding = sorter.bind(&g.device, &kb, &vb);
     let mut enc = g.device.create_command_encoder(&Default::default());
     sorter.encode(&mut enc, &binding, None);
@@ -148,5 +165,21 @@ fn a_sorter_reused_with_a_smaller_n() {
         let keys: Vec<u32> = (0..n).map(|_| rng.next_u32() & 0xffff).collect();
         let (k, v) = sort_with(&mut sorter, &keys, 16);
         assert_eq!((k, v), reference(&keys), "n = {n} after a larger sort");
+    }
+}
+
+/// A length set on the GPU after `prepare` sorts that prefix only, through
+/// the tiles' edges, with even and odd pass counts (13 and 12 bits).
+#[test]
+fn a_length_set_on_the_gpu_sorts_that_prefix() {
+    let mut rng = Rng(600);
+    let keys: Vec<u32> = (0..9000).map(|_| rng.next_u32() & 0x1fff).collect();
+    let mut sorter = RadixSort::new(&gpu().device, keys.len() as u32);
+    for (len, bits) in [(0u32, 13), (1, 12), (1023, 13), (1025, 12), (7000, 13), (9000, 12)] {
+        let keys: Vec<u32> = keys.iter().map(|k| k & ((1 << bits) - 1)).collect();
+        let (k, v) = sort_prefix(&mut sorter, &keys, bits, Some(len));
+        let (rk, rv) = reference(&keys[..len as usize]);
+        let len = len as usize;
+        assert_eq!((&k[..len], &v[..len]), (&rk[..], &rv[..]), "length {len}, {bits} bits");
     }
 }

@@ -73,8 +73,9 @@ pub fn parse_backends(value: &str) -> Result<wgpu::Backends, FluidError> {
 
 /// wgpu's flags less the indirect-dispatch validation: it adds a compute
 /// dispatch before each indirect one, and the only indirect dispatches here
-/// are DFSPH's, whose counts `dfsph::warm_start` and `dfsph::solver_check`
-/// write within the dispatch limits.
+/// are DFSPH's and the sort's, whose counts `dfsph::warm_start`,
+/// `dfsph::solver_check`, `dfsph::dispatch_args`, `dfsph::sort_args` and
+/// `RadixSort::prepare` write within the dispatch limits.
 pub fn instance_flags(flags: wgpu::InstanceFlags) -> wgpu::InstanceFlags {
     flags - wgpu::InstanceFlags::VALIDATION_INDIRECT_CALL
 }

@@ -27,6 +27,9 @@ pub(crate) struct DfsphPipelines {
     pub integrate: wgpu::ComputePipeline,
     /// The particle passes' indirect dispatch from the living count.
     pub dispatch_args: wgpu::ComputePipeline,
+    /// A flowing fluid's grid length (the slots that may be alive): the
+    /// hash's and reorder's dispatch, the sort's length (all in `args`).
+    pub sort_args: wgpu::ComputePipeline,
 }
 
 impl DfsphPipelines {
@@ -66,6 +69,11 @@ impl DfsphPipelines {
                 device,
                 &layout(Writes::Nothing, true),
                 &shaders::DF_DISPATCH_ARGS,
+            ),
+            sort_args: compute_pipeline(
+                device,
+                &layout(Writes::Nothing, true),
+                &shaders::DF_SORT_ARGS,
             ),
         }
     }

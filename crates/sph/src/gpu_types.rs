@@ -212,14 +212,13 @@ impl GpuCollider {
     }
 }
 
-/// `SortParams` in `shaders/sort/common.wgsl`: one per radix pass.
+/// `SortParams` in `shaders/sort/common.wgsl`: one per radix pass (the
+/// length is in the sort's `dims`, which a GPU pass may write).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
 pub struct SortParams {
-    pub n: u32,
     pub shift: u32,
-    pub num_tiles: u32,
-    pub _pad: u32,
+    pub _pad: [u32; 3],
 }
 
 /// `FrameStats` in `shaders/dfsph/common.wgsl`: cleared at each step.

@@ -72,6 +72,8 @@ pub const DF_DISPATCH_ARGS: Kernel = kernel!(
     "dfsph/dispatch_args.wgsl",
     DFSPH_COMMON
 );
+pub const DF_SORT_ARGS: Kernel =
+    kernel!("dfsph::sort_args", "dfsph/sort_args.wgsl", DFSPH_COMMON);
 pub const DF_EMIT: Kernel = kernel!("dfsph::emit", "dfsph/emit.wgsl", DFSPH_COMMON);
 pub const DF_INTEGRATE: Kernel = kernel!("dfsph::integrate", "dfsph/integrate.wgsl", DFSPH_COMMON);
 pub const BODY_FORCES: Kernel = kernel!("sph::body_forces", "sph/body_forces.wgsl", SPH_COMMON);
@@ -101,6 +103,7 @@ pub const ALL: &[Kernel] = &[
     DF_SURFACE_TENSION,
     DF_EMIT,
     DF_DISPATCH_ARGS,
+    DF_SORT_ARGS,
     DF_INTEGRATE,
     BODY_FORCES,
     BODY_SUM,

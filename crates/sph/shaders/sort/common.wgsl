@@ -4,10 +4,19 @@
 // waits on barriers inside itself, so it runs on any adapter.
 
 struct SortParams {
-    n: u32,         // number of (key, value) pairs
     shift: u32,     // bit offset of the digit sorted by this pass
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+// How many pairs this sort takes: in a buffer, not the uniform, so a GPU pass
+// can set it (a fluid that flows sorts the slots that may be alive, not its
+// capacity) and the count and scatter passes dispatch indirectly from it.
+struct SortDims {
+    n: u32,         // number of (key, value) pairs
     num_tiles: u32, // ceil(n / TILE)
-    _pad: u32,
+    groups: vec3<u32>, // at byte 16: (num_tiles, 1, 1), the indirect dispatch
 }
 
 const WG: u32 = 256u;
@@ -22,6 +31,7 @@ const RADIX: u32 = 16u;
 // counts[digit * num_tiles + tile]: digit-major so one exclusive scan
 // gives every (digit, tile) its first output slot, in stable order.
 @group(0) @binding(5) var<storage, read_write> counts: array<u32>;
+@group(0) @binding(6) var<storage, read> dims: SortDims;
 
 fn digit_of(key: u32) -> u32 {
     return (key >> sp.shift) & (RADIX - 1u);

@@ -11,12 +11,12 @@ fn main(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) wid: v
     let base = wid.x * TILE;
     for (var r = 0u; r < TILE / WG; r++) {
         let i = base + r * WG + lid;
-        if i < sp.n {
+        if i < dims.n {
             atomicAdd(&hist[digit_of(keys_in[i])], 1u);
         }
     }
     workgroupBarrier();
     if lid < RADIX {
-        counts[lid * sp.num_tiles + wid.x] = atomicLoad(&hist[lid]);
+        counts[lid * dims.num_tiles + wid.x] = atomicLoad(&hist[lid]);
     }
 }

@@ -6,7 +6,7 @@ var<workgroup> sums: array<u32, 256>;
 
 @compute @workgroup_size(256)
 fn main(@builtin(local_invocation_index) lid: u32) {
-    let m = RADIX * sp.num_tiles;
+    let m = RADIX * dims.num_tiles;
     let per = (m + WG - 1u) / WG;
     let begin = min(lid * per, m);
     let end = min(begin + per, m);

@@ -32,7 +32,7 @@ fn count_of(lo: vec4<u32>, hi: vec4<u32>, d: u32) -> u32 {
 @compute @workgroup_size(256)
 fn main(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) wid: vec3<u32>) {
     if lid < RADIX {
-        digit_base[lid] = counts[lid * sp.num_tiles + wid.x];
+        digit_base[lid] = counts[lid * dims.num_tiles + wid.x];
     }
     let first = wid.x * TILE + lid * PER_THREAD;
     var keys: array<u32, 4>;
@@ -42,7 +42,7 @@ fn main(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) wid: v
     var hi = vec4<u32>(0u);
     for (var e = 0u; e < PER_THREAD; e++) {
         let i = first + e;
-        if i < sp.n {
+        if i < dims.n {
             keys[e] = keys_in[i];
             vals[e] = vals_in[i];
             let d = digit_of(keys[e]);
@@ -73,7 +73,7 @@ fn main(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) wid: v
     let excl_hi = scan_hi[lid] - own_hi;
     for (var e = 0u; e < PER_THREAD; e++) {
         let i = first + e;
-        if i < sp.n {
+        if i < dims.n {
             let d = digit_of(keys[e]);
             let dst = digit_base[d] + count_of(excl_lo, excl_hi, d) + local_rank[e];
             keys_out[dst] = keys[e];

@@ -30,9 +30,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let p = positions[i].xyz;
     if steer.compact != 0u {
         // the last sort's living count plus what sph::emit added since
+        // (dfsph::sort_args dispatched about that many threads)
         let nc = num_cells();
-        let count = cell_start[nc] + cell_start[nc + 1u];
-        if i >= count || leaves(p) {
+        if i >= cell_start[nc + 4u] || leaves(p) {
             keys[i] = nc;
             return;
         }

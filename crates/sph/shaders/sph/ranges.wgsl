@@ -4,7 +4,8 @@
 // last cell, cell_start keeps the population (one thread, c = num_cells):
 // [nc] the living count (the dead and unused slots' key is nc), [nc + 1]
 // what sph::emit added since the last sort (consumed here), [nc + 2] the
-// emitted total, [nc + 3] the removed total.
+// emitted total, [nc + 3] the removed total. A flowing fluid's search stops
+// at [nc + 4], the slots its sort took (dfsph::sort_args).
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -15,6 +16,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     }
     var lo = 0u;
     var hi = params.num_particles;
+    if steer.compact != 0u {
+        hi = cell_start[cells + 4u]; // the slots sorted (dfsph::sort_args)
+    }
     while lo < hi {
         let mid = (lo + hi) / 2u;
         if keys[mid] < c {

@@ -25,6 +25,9 @@ pub struct CpuStages {
     pub order: Vec<u32>,
     /// First sorted slot with key >= c, for every cell c and one past.
     pub cell_start: Vec<u32>,
+    /// The slots the grid took: every particle, or, where the fluid flows,
+    /// the living and the just emitted (the leavers among them are gone).
+    pub slots: u32,
     /// (density (kg/m³), pressure (Pa)) per sorted slot.
     pub sorted_state: Vec<[f32; 2]>,
     /// Positions per sorted slot (w: the density they last had), as the

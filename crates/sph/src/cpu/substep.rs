@@ -66,6 +66,7 @@ impl CpuFluid {
         // where the fluid flows, the leavers' key num_cells sorts last
         let nc: u32 = sp.grid_dims.iter().product();
         let (mut keys, mut order, mut start) = counting_sort(&keys, nc + flowing as u32);
+        let slots = self.pos.len() as u32;
         if flowing {
             let (before, alive) = (self.pos.len(), start[nc as usize] as usize);
             keys.truncate(alive);
@@ -133,6 +134,7 @@ impl CpuFluid {
             keys,
             order,
             cell_start: start,
+            slots,
             sorted_pos: pos,
             sorted_ext: ext,
             sorted_state: state,
@@ -188,6 +190,7 @@ impl CpuFluid {
         }
         clock.lap(order_of, Stage::Integrate);
         self.stages = CpuStages {
+            slots: keys.len() as u32,
             keys,
             order,
             cell_start: start,

@@ -15,8 +15,12 @@ use crate::{DerivedParams, MAX_SUBSTEPS, Particle};
 /// alignment every adapter guarantees).
 pub(crate) const SLOT: u64 = 256;
 /// Words of `cell_start` past its `num_cells` ranges' starts: the
-/// population (`sph::ranges`).
-pub(crate) const POPULATION_WORDS: usize = 4;
+/// population (`sph::ranges`), then the slots a flowing fluid's grid takes
+/// this sub-step (`dfsph::sort_args`).
+pub(crate) const POPULATION_WORDS: usize = 5;
+/// Byte offset of the sort's length in `args` (a storage binding's offset:
+/// the alignment every adapter allows), which `dfsph::sort_args` writes.
+pub(crate) const SORT_DIMS_AT: u64 = 256;
 /// Threads per workgroup of the particle passes.
 pub(crate) const WG: u32 = 64;
 
@@ -105,7 +109,8 @@ impl Buffers {
             sorted_state: empty("sph::sorted_state", 8 * n, plain),
             sorted_accel: empty("sph::sorted_accel", 16 * n, plain),
             // the ranges, then the population (sph::ranges): the living
-            // count, what sph::emit added since, the emitted and removed totals
+            // count, what sph::emit added since, the emitted and removed
+            // totals; then the grid's slots (dfsph::sort_args)
             cell_start: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("sph::cell_start"),
                 contents: bytemuck::cast_slice(&{
@@ -123,8 +128,14 @@ impl Buffers {
                 HEAD_BYTES + 8 * n.div_ceil(WG as u64),
                 plain,
             ),
-            // per solve (x, y, z, pad), then the particle passes' (x, y, z)
-            args: empty("dfsph::args", 48, wgpu::BufferUsages::INDIRECT),
+            // per solve (x, y, z, pad), then the particle passes' (x, y, z,
+            // pad), then a flowing grid's hash and reorder (x, y, z, pad);
+            // at SORT_DIMS_AT the sort's length (sort::dims_words)
+            args: empty(
+                "dfsph::args",
+                SORT_DIMS_AT + crate::sort::DIMS_BYTES,
+                wgpu::BufferUsages::INDIRECT,
+            ),
         }
     }
 

@@ -33,6 +33,11 @@ pub struct DebugState {
     pub sorted_vel: Vec<[f32; 4]>,
     /// DFSPH: the solver's frame statistics and control blocks.
     pub solver_head: GpuSolverHead,
+    /// The slots the last grid took and the sort's length, as
+    /// `sort::dims_words`: the capacity for a fluid that does not
+    /// flow, the living and the just emitted for one that does (the CPU
+    /// backend's arrays hold those only).
+    pub sort_dims: [u32; 8],
 }
 
 impl Fluid {
@@ -82,6 +87,11 @@ impl Fluid {
             sorted_pos: self.read(&b.sorted_pos)?,
             sorted_vel: self.read(&b.sorted_vel)?,
             solver_head: bytemuck::pod_read_unaligned(&head[..HEAD_BYTES as usize]),
+            sort_dims: {
+                let words: Vec<u32> = self.read(&b.args)?;
+                let at = (super::buffers::SORT_DIMS_AT / 4) as usize;
+                std::array::from_fn(|k| words[at + k])
+            },
         })
     }
 

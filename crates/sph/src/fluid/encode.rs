@@ -12,6 +12,9 @@ use crate::layout;
 const MAX_GROUPS_X: u32 = 65535;
 /// Byte offset of the particle passes' indirect arguments in `args`.
 const PARTICLE_ARGS: u64 = 32;
+/// Byte offset of a flowing grid's hash and reorder arguments in `args`
+/// (`dfsph::sort_args`: one thread a slot that may be alive).
+const GRID_ARGS: u64 = 48;
 
 impl Fluid {
     pub(super) fn groups(threads: u32) -> (u32, u32) {
@@ -119,14 +122,62 @@ impl Fluid {
     }
 
     /// Both solvers' grid: hash → sort → ranges → reorder, after which
-    /// particles sit in cell order and each cell's range is known.
-    fn encode_grid(&self, encoder: &mut wgpu::CommandEncoder, offset: u32, timed: bool) {
+    /// particles sit in cell order and each cell's range is known. A
+    /// flowing fluid's (`d` given) takes only the slots that may be alive:
+    /// `dfsph::sort_args` sets the hash's and reorder's dispatch and the
+    /// sort's length from the living count and what was just emitted.
+    fn encode_grid(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        d: Option<&Dfsph>,
+        offset: u32,
+        timed: bool,
+    ) {
         let p = &self.pipelines;
-        self.pass(encoder, Stage::Hash, &p.hash, offset, timed);
+        let Some(d) = d.filter(|_| self.flowing) else {
+            self.pass(encoder, Stage::Hash, &p.hash, offset, timed);
+            let sort_timer = self.timestamps(timed, Stage::Sort);
+            self.sort.encode(encoder, &self.sort_binding, sort_timer);
+            self.pass(encoder, Stage::Ranges, &p.ranges, offset, timed);
+            self.pass(encoder, Stage::Reorder, &p.reorder, offset, timed);
+            return;
+        };
+        {
+            // untimed: one thread, folded into the hash's stage
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("dfsph::sort_args"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&d.pipelines.sort_args);
+            pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
+            pass.set_bind_group(1, d.gather.group(Writes::Nothing), &[]);
+            pass.set_bind_group(2, &d.ctl_group, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        self.pass_grid(encoder, Stage::Hash, &p.hash, offset, timed);
         let sort_timer = self.timestamps(timed, Stage::Sort);
         self.sort.encode(encoder, &self.sort_binding, sort_timer);
         self.pass(encoder, Stage::Ranges, &p.ranges, offset, timed);
-        self.pass(encoder, Stage::Reorder, &p.reorder, offset, timed);
+        self.pass_grid(encoder, Stage::Reorder, &p.reorder, offset, timed);
+    }
+
+    /// A flowing grid's pass over the slots that may be alive
+    /// (`dfsph::sort_args` set its dispatch).
+    fn pass_grid(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        stage: Stage,
+        pipeline: &wgpu::ComputePipeline,
+        offset: u32,
+        timed: bool,
+    ) {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(stage.label()),
+            timestamp_writes: self.timestamps(timed, stage),
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
+        pass.dispatch_workgroups_indirect(&self.buffers.args, GRID_ARGS);
     }
 
     /// hash → sort → ranges → reorder → neighbours → density (ρ, α) →
@@ -145,7 +196,7 @@ impl Fluid {
         surface: bool,
     ) {
         let dp = &d.pipelines;
-        self.encode_grid(encoder, offset, timed);
+        self.encode_grid(encoder, Some(d), offset, timed);
         let b = &self.buffers;
         d.gather
             .publish(encoder, self.n, &b.sorted_pos, &b.sorted_vel);
@@ -258,7 +309,7 @@ impl Fluid {
         timed: bool,
     ) {
         let p = &self.pipelines;
-        self.encode_grid(encoder, offset, timed);
+        self.encode_grid(encoder, None, offset, timed);
         self.pass(encoder, Stage::Density, &p.density, offset, timed);
         self.pass(encoder, Stage::Forces, &p.forces, offset, timed);
         self.pass(encoder, Stage::Integrate, &p.integrate, offset, timed);

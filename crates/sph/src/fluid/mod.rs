@@ -19,7 +19,7 @@ use crate::dfsph::Dfsph;
 use crate::flow::EmitterRuns;
 use crate::foam::{self, Foam, FoamParams, FoamSettings};
 use crate::shaders::{self, compute_pipeline};
-use crate::sort::{RadixSort, SortBinding};
+use crate::sort::{self, RadixSort, SortBinding};
 use crate::stage::{DFSPH_STAGES, STAGES, Stage};
 use crate::validate::{
     check_device, validate_colliders, validate_forces, validate_particles, validate_pointer,
@@ -148,6 +148,15 @@ impl Fluid {
             forces: pipe(&shaders::FORCES),
             integrate: pipe(&shaders::INTEGRATE),
         };
+        let mut sort = RadixSort::new(device, n);
+        sort.prepare(queue, n, derived.key_bits(flowing));
+        // the sort's length in `args`, where dfsph::sort_args sets it for a
+        // fluid that flows; until then, and for one that does not, all slots
+        let sort_binding = {
+            let (b, at) = (&buffers, buffers::SORT_DIMS_AT);
+            queue.write_buffer(&b.args, at, bytemuck::cast_slice(&sort::dims_words(n)));
+            sort.bind_with_dims(device, &b.keys, &b.order, &b.args, at)
+        };
         let dfsph = df.then(|| Dfsph::new(device, &layout, &buffers.args, &params, particles, n));
         let emit = df.then(|| EmitPass::new(device, &layout));
         let bodies = BodyCoupling::new(
@@ -165,9 +174,6 @@ impl Fluid {
                 colliders: &buffers.colliders,
             },
         );
-        let mut sort = RadixSort::new(device, n);
-        sort.prepare(queue, n, derived.key_bits(flowing));
-        let sort_binding = sort.bind(device, &buffers.keys, &buffers.order);
         Ok(Self {
             device: device.clone(),
             queue: queue.clone(),

@@ -58,5 +58,6 @@ pub(super) fn debug_state(cpu: &CpuFluid) -> DebugState {
         sorted_pos: s.sorted_pos.iter().map(|p| p.to_array()).collect(),
         sorted_vel: s.sorted_vel.iter().map(|&v| v4(v)).collect(),
         solver_head: head,
+        sort_dims: crate::sort::dims_words(s.slots),
     }
 }
