@@ -106,8 +106,14 @@ fn the_gpu_emits_and_removes_what_the_cpu_does() {
         // capacity: the GPU's length (dfsph::sort_args) against the CPU's
         let dims = |fluid: &Fluid| fluid.read_debug().unwrap().sort_dims;
         let (dg, dc) = (dims(&g), dims(&c));
-        assert_eq!(dg, dc, "frame {f}: the grid's slots and the sort's dispatch");
-        assert!(dg[0] >= pg.alive && dg[0] < g.capacity() as u32, "frame {f}: {dg:?}");
+        assert_eq!(
+            dg, dc,
+            "frame {f}: the grid's slots and the sort's dispatch"
+        );
+        assert!(
+            dg[0] >= pg.alive && dg[0] < g.capacity() as u32,
+            "frame {f}: {dg:?}"
+        );
         let (a, b) = (g.read_particles().unwrap(), c.read_particles().unwrap());
         // both keep the grid's order, but a particle on a cell's face (a
         // rounding error apart) sorts into a different slot: each GPU

@@ -175,11 +175,22 @@ fn a_length_set_on_the_gpu_sorts_that_prefix() {
     let mut rng = Rng(600);
     let keys: Vec<u32> = (0..9000).map(|_| rng.next_u32() & 0x1fff).collect();
     let mut sorter = RadixSort::new(&gpu().device, keys.len() as u32);
-    for (len, bits) in [(0u32, 13), (1, 12), (1023, 13), (1025, 12), (7000, 13), (9000, 12)] {
+    for (len, bits) in [
+        (0u32, 13),
+        (1, 12),
+        (1023, 13),
+        (1025, 12),
+        (7000, 13),
+        (9000, 12),
+    ] {
         let keys: Vec<u32> = keys.iter().map(|k| k & ((1 << bits) - 1)).collect();
         let (k, v) = sort_prefix(&mut sorter, &keys, bits, Some(len));
         let (rk, rv) = reference(&keys[..len as usize]);
         let len = len as usize;
-        assert_eq!((&k[..len], &v[..len]), (&rk[..], &rv[..]), "length {len}, {bits} bits");
+        assert_eq!(
+            (&k[..len], &v[..len]),
+            (&rk[..], &rv[..]),
+            "length {len}, {bits} bits"
+        );
     }
 }
