@@ -114,11 +114,19 @@ fn stage_timings_exist_exactly_with_timestamp_queries() {
         let Some(ms) = timings else { continue };
         assert_eq!(ms.len(), fluid.stages().len());
         assert_eq!(fluid.stages(), &onde_sph::DFSPH_STAGES[..]);
-        // every pass that ran took time (timestamps are in ns)
+        // every pass that ran took time (timestamps are in ns); σ 0 leaves
+        // surface tension's an empty pass, whose timestamps still straddle
+        // a barrier (0.054 ms seen on lavapipe): well under a neighbour
+        // loop's time (the viscosity's; surface tension runs two)
+        let at = |name| fluid.stages().iter().position(|s| *s == name).unwrap();
+        let viscosity = ms[at("viscosity")];
         for (stage, t) in fluid.stages().iter().zip(&ms) {
             assert!(t.is_finite(), "{stage}: {t}");
             if *stage == "surface_tension" && sigma == 0.0 {
-                assert!(*t < 0.05, "σ 0, the surface tension stage took {t} ms");
+                assert!(
+                    *t < 0.25 * viscosity,
+                    "σ 0, the surface tension stage took {t} ms, viscosity {viscosity} ms"
+                );
             } else {
                 assert!(*t > 0.0, "σ {sigma}: {stage} took no time: {ms:?}");
             }

@@ -200,12 +200,20 @@ fn collider_layout_matches_wgsl() {
 fn sort_params_layout_matches_wgsl() {
     let (size, f) = struct_layout(shaders::SORT_COMMON, "SortParams");
     assert_eq!(size as usize, size_of::<SortParams>());
-    assert_eq!(offset(&f, "n"), std::mem::offset_of!(SortParams, n));
     assert_eq!(offset(&f, "shift"), std::mem::offset_of!(SortParams, shift));
-    assert_eq!(
-        offset(&f, "num_tiles"),
-        std::mem::offset_of!(SortParams, num_tiles)
-    );
+}
+
+/// The sort's length as `sort::dims_words` writes it (and `dfsph::sort_args`
+/// on the GPU): n, its tiles, then the indirect dispatch at byte 16.
+#[test]
+fn sort_dims_layout_matches_wgsl() {
+    let (size, f) = struct_layout(shaders::SORT_COMMON, "SortDims");
+    assert_eq!(size as u64, onde_sph::sort::DIMS_BYTES);
+    let words = onde_sph::sort::dims_words(3000);
+    let word = |field| words[offset(&f, field) / 4];
+    assert_eq!((word("n"), word("num_tiles")), (3000, 3));
+    assert_eq!(offset(&f, "groups"), 16);
+    assert_eq!(words[4..7], [3, 1, 1], "the dispatch of 3 tiles");
 }
 
 /// Offsets of every field of a `#[repr(C)]` mirror against naga's layout of

@@ -134,6 +134,8 @@ impl Fluid {
         timed: bool,
     ) {
         let p = &self.pipelines;
+        // a flowing fluid's hash reads sort_args' bound: never without it
+        debug_assert!(!self.flowing || d.is_some(), "a flowing fluid is DFSPH");
         let Some(d) = d.filter(|_| self.flowing) else {
             self.pass(encoder, Stage::Hash, &p.hash, offset, timed);
             let sort_timer = self.timestamps(timed, Stage::Sort);
