@@ -48,14 +48,19 @@ impl Fluid {
         self.pass_with(encoder, stage, pipeline, None, offset, timed);
     }
 
-    /// A DFSPH particle pass of one dispatch, as many threads as particles
-    /// alive (`dfsph::dispatch_args` set them), group 1 the textures.
-    fn pass_alive(
+    /// A pass of one dispatch whose size a GPU pass set in `args` at byte
+    /// `at`: a DFSPH particle pass, as many threads as particles alive
+    /// (`PARTICLE_ARGS`, from `dfsph::dispatch_args`), group 1 the
+    /// textures; or a flowing grid's hash or reorder, as many as the slots
+    /// that may be alive (`GRID_ARGS`, from `dfsph::sort_args`).
+    #[allow(clippy::too_many_arguments)]
+    fn pass_indirect(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         stage: Stage,
         pipeline: &wgpu::ComputePipeline,
-        gather: &wgpu::BindGroup,
+        gather: Option<&wgpu::BindGroup>,
+        at: u64,
         offset: u32,
         timed: bool,
     ) {
@@ -65,8 +70,10 @@ impl Fluid {
         });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
-        pass.set_bind_group(1, gather, &[]);
-        pass.dispatch_workgroups_indirect(&self.buffers.args, PARTICLE_ARGS);
+        if let Some(group) = gather {
+            pass.set_bind_group(1, group, &[]);
+        }
+        pass.dispatch_workgroups_indirect(&self.buffers.args, at);
     }
 
     /// A pass of one dispatch; `gather`: DFSPH's textures as group 1.
@@ -156,30 +163,14 @@ impl Fluid {
             pass.set_bind_group(2, &d.ctl_group, &[]);
             pass.dispatch_workgroups(1, 1, 1);
         }
-        self.pass_grid(encoder, Stage::Hash, &p.hash, offset, timed);
+        let grid = |encoder: &mut wgpu::CommandEncoder, stage, pipeline| {
+            self.pass_indirect(encoder, stage, pipeline, None, GRID_ARGS, offset, timed);
+        };
+        grid(encoder, Stage::Hash, &p.hash);
         let sort_timer = self.timestamps(timed, Stage::Sort);
         self.sort.encode(encoder, &self.sort_binding, sort_timer);
         self.pass(encoder, Stage::Ranges, &p.ranges, offset, timed);
-        self.pass_grid(encoder, Stage::Reorder, &p.reorder, offset, timed);
-    }
-
-    /// A flowing grid's pass over the slots that may be alive
-    /// (`dfsph::sort_args` set its dispatch).
-    fn pass_grid(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        stage: Stage,
-        pipeline: &wgpu::ComputePipeline,
-        offset: u32,
-        timed: bool,
-    ) {
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some(stage.label()),
-            timestamp_writes: self.timestamps(timed, stage),
-        });
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
-        pass.dispatch_workgroups_indirect(&self.buffers.args, GRID_ARGS);
+        grid(encoder, Stage::Reorder, &p.reorder);
     }
 
     /// hash → sort → ranges → reorder → neighbours → density (ρ, α) →
@@ -215,7 +206,8 @@ impl Fluid {
             pass.dispatch_workgroups(1, 1, 1);
         }
         let pass = |encoder: &mut wgpu::CommandEncoder, stage, pipeline, w| {
-            self.pass_alive(encoder, stage, pipeline, d.gather.group(w), offset, timed);
+            let (gather, at) = (Some(d.gather.group(w)), PARTICLE_ARGS);
+            self.pass_indirect(encoder, stage, pipeline, gather, at, offset, timed);
         };
         pass(
             encoder,
