@@ -167,5 +167,23 @@ fn store_error_sum(err: f32, lid: u32, wid: vec3<u32>, nwg: vec3<u32>) {
 
 // Workgroups of the solves' error passes: one thread a living particle.
 fn error_groups() -> u32 {
-    return max((alive() + WG - 1u) / WG, 1u);
+    return groups_for(alive());
+}
+
+// Workgroups for one thread a slot, at least one.
+fn groups_for(threads: u32) -> u32 {
+    return max((threads + WG - 1u) / WG, 1u);
+}
+
+// The indirect dispatches the control passes write (group 2, bound only by
+// them: a pass dispatched from args must not also bind it as storage).
+@group(2) @binding(0) var<storage, read_write> args: array<u32>;
+
+// An indirect dispatch of `groups` workgroups at word `at` of args, wrapped
+// into y past the dispatch limit (as Fluid::groups on the CPU).
+fn set_dispatch(at: u32, groups: u32) {
+    let x = min(groups, 65535u);
+    args[at] = x;
+    args[at + 1u] = (groups + x - 1u) / x;
+    args[at + 2u] = 1u;
 }

@@ -7,8 +7,6 @@
 
 override SOLVER: u32 = 0u;
 
-@group(2) @binding(0) var<storage, read_write> args: array<u32>;
-
 var<workgroup> sums: array<vec2<f32>, 256>;
 
 @compute @workgroup_size(256)

@@ -7,8 +7,6 @@
 // dispatch (args[12..15]) and the sort's SortDims at byte 256 of args (twin:
 // sort::dims_words).
 
-@group(2) @binding(0) var<storage, read_write> args: array<u32>;
-
 const SORT_TILE: u32 = 1024u;
 const SORT_DIMS: u32 = 64u; // SORT_DIMS_AT / 4
 
@@ -17,11 +15,7 @@ fn main() {
     let nc = num_cells();
     let slots = cell_start[nc] + cell_start[nc + 1u];
     cell_start[nc + 4u] = slots;
-    let groups = max((slots + WG - 1u) / WG, 1u);
-    let x = min(groups, 65535u);
-    args[12u] = x;
-    args[13u] = (groups + x - 1u) / x;
-    args[14u] = 1u;
+    set_dispatch(12u, groups_for(slots));
     let tiles = (slots + SORT_TILE - 1u) / SORT_TILE;
     args[SORT_DIMS] = slots;
     args[SORT_DIMS + 1u] = tiles;

@@ -5,18 +5,12 @@
 
 override SOLVER: u32 = 0u;
 
-@group(2) @binding(0) var<storage, read_write> args: array<u32>;
-
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = particle_index(gid, nwg);
     if i == 0u {
         solver.ctl[SOLVER] = SolverCtl(0u, 0u, 0.0, 0u);
-        let groups = error_groups();
-        let x = min(groups, 65535u);
-        args[4u * SOLVER] = x;
-        args[4u * SOLVER + 1u] = (groups + x - 1u) / x;
-        args[4u * SOLVER + 2u] = 1u;
+        set_dispatch(4u * SOLVER, error_groups());
     }
     if i >= alive() {
         return;

@@ -75,15 +75,17 @@ impl Fluid {
         // a flowing fluid's grid took only its living and just emitted
         // slots: past the living, its keys and order are stale (the CPU
         // backend's arrays end there)
-        let living = |mut v: Vec<u32>| -> Result<Vec<u32>, FluidError> {
-            if self.flowing {
-                v.truncate(self.read_population()?.alive as usize);
-            }
-            Ok(v)
+        let alive = match self.flowing {
+            true => self.read_population()?.alive as usize,
+            false => usize::MAX,
+        };
+        let living = |mut v: Vec<u32>| {
+            v.truncate(alive);
+            v
         };
         Ok(DebugState {
-            keys: living(self.read(&b.keys)?)?,
-            order: living(self.read(&b.order)?)?,
+            keys: living(self.read(&b.keys)?),
+            order: living(self.read(&b.order)?),
             cell_start: {
                 let mut v: Vec<u32> = self.read(&b.cell_start)?;
                 v.truncate(self.derived.num_cells() as usize + 1);

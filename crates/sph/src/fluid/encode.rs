@@ -45,53 +45,27 @@ impl Fluid {
         offset: u32,
         timed: bool,
     ) {
-        self.pass_with(encoder, stage, pipeline, None, offset, timed);
-    }
-
-    /// A pass of one dispatch whose size a GPU pass set in `args` at byte
-    /// `at`: a DFSPH particle pass, as many threads as particles alive
-    /// (`PARTICLE_ARGS`, from `dfsph::dispatch_args`), group 1 the
-    /// textures; or a flowing grid's hash or reorder, as many as the slots
-    /// that may be alive (`GRID_ARGS`, from `dfsph::sort_args`).
-    #[allow(clippy::too_many_arguments)]
-    fn pass_indirect(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        stage: Stage,
-        pipeline: &wgpu::ComputePipeline,
-        gather: Option<&wgpu::BindGroup>,
-        at: u64,
-        offset: u32,
-        timed: bool,
-    ) {
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some(stage.label()),
-            timestamp_writes: self.timestamps(timed, stage),
-        });
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
-        if let Some(group) = gather {
-            pass.set_bind_group(1, group, &[]);
-        }
-        pass.dispatch_workgroups_indirect(&self.buffers.args, at);
+        self.pass_with(encoder, stage, pipeline, None, None, offset, timed);
     }
 
     /// A pass of one dispatch; `gather`: DFSPH's textures as group 1.
+    /// `args`: the byte in `args` where a GPU pass set its size, for a
+    /// DFSPH particle pass as many threads as particles alive
+    /// (`PARTICLE_ARGS`, from `dfsph::dispatch_args`), for a flowing grid's
+    /// hash or reorder as many as the slots that may be alive (`GRID_ARGS`,
+    /// from `dfsph::sort_args`); else one thread a slot (a cell and one
+    /// past for the ranges).
+    #[allow(clippy::too_many_arguments)]
     fn pass_with(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         stage: Stage,
         pipeline: &wgpu::ComputePipeline,
         gather: Option<&wgpu::BindGroup>,
+        args: Option<u64>,
         offset: u32,
         timed: bool,
     ) {
-        let threads = if stage.over_cells() {
-            self.derived.num_cells() + 1
-        } else {
-            self.n
-        };
-        let (x, y) = Self::groups(threads);
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some(stage.label()),
             timestamp_writes: self.timestamps(timed, stage),
@@ -101,6 +75,16 @@ impl Fluid {
         if let Some(group) = gather {
             pass.set_bind_group(1, group, &[]);
         }
+        if let Some(at) = args {
+            pass.dispatch_workgroups_indirect(&self.buffers.args, at);
+            return;
+        }
+        let threads = if stage.over_cells() {
+            self.derived.num_cells() + 1
+        } else {
+            self.n
+        };
+        let (x, y) = Self::groups(threads);
         pass.dispatch_workgroups(x, y, 1);
     }
 
@@ -151,26 +135,38 @@ impl Fluid {
             self.pass(encoder, Stage::Reorder, &p.reorder, offset, timed);
             return;
         };
-        {
-            // untimed: one thread, folded into the hash's stage
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("dfsph::sort_args"),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(&d.pipelines.sort_args);
-            pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
-            pass.set_bind_group(1, d.gather.group(Writes::Nothing), &[]);
-            pass.set_bind_group(2, &d.ctl_group, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
-        }
+        // untimed: one thread, folded into the hash's stage
+        let sort_args = &d.pipelines.sort_args;
+        self.control_pass(encoder, d, "dfsph::sort_args", sort_args, offset);
         let grid = |encoder: &mut wgpu::CommandEncoder, stage, pipeline| {
-            self.pass_indirect(encoder, stage, pipeline, None, GRID_ARGS, offset, timed);
+            let at = Some(GRID_ARGS);
+            self.pass_with(encoder, stage, pipeline, None, at, offset, timed);
         };
         grid(encoder, Stage::Hash, &p.hash);
         let sort_timer = self.timestamps(timed, Stage::Sort);
         self.sort.encode(encoder, &self.sort_binding, sort_timer);
         self.pass(encoder, Stage::Ranges, &p.ranges, offset, timed);
         grid(encoder, Stage::Reorder, &p.reorder);
+    }
+
+    /// A one-thread pass that writes indirect dispatches (`args`, group 2).
+    fn control_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        d: &Dfsph,
+        label: &str,
+        pipeline: &wgpu::ComputePipeline,
+        offset: u32,
+    ) {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(label),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
+        pass.set_bind_group(1, d.gather.group(Writes::Nothing), &[]);
+        pass.set_bind_group(2, &d.ctl_group, &[]);
+        pass.dispatch_workgroups(1, 1, 1);
     }
 
     /// hash → sort → ranges → reorder → neighbours → density (ρ, α) →
@@ -193,21 +189,17 @@ impl Fluid {
         let b = &self.buffers;
         d.gather
             .publish(encoder, self.n, &b.sorted_pos, &b.sorted_vel);
-        {
-            // untimed: one thread, folded into the neighbours' stage
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("dfsph::dispatch_args"),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(&dp.dispatch_args);
-            pass.set_bind_group(0, &self.bind_group, &layout::sim_params_offsets(offset));
-            pass.set_bind_group(1, d.gather.group(Writes::Nothing), &[]);
-            pass.set_bind_group(2, &d.ctl_group, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
-        }
+        // untimed: one thread, folded into the neighbours' stage
+        self.control_pass(
+            encoder,
+            d,
+            "dfsph::dispatch_args",
+            &dp.dispatch_args,
+            offset,
+        );
         let pass = |encoder: &mut wgpu::CommandEncoder, stage, pipeline, w| {
-            let (gather, at) = (Some(d.gather.group(w)), PARTICLE_ARGS);
-            self.pass_indirect(encoder, stage, pipeline, gather, at, offset, timed);
+            let (gather, at) = (Some(d.gather.group(w)), Some(PARTICLE_ARGS));
+            self.pass_with(encoder, stage, pipeline, gather, at, offset, timed);
         };
         pass(
             encoder,
